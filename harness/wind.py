@@ -1,0 +1,149 @@
+"""Wind fields: velocity, spatial Jacobian and time derivative, analytic and vectorized.
+
+Frame and units: x east, y north, h up, all in m; t in s; wind components (W_x, W_y, W_h) in m/s
+in the same axes. A wind *direction* is the azimuth (clockwise from north) the air moves
+**toward**: direction 90° is air moving east (the paper's Ψ_w = 90°). This is the sense of
+JSBSim's ``atmosphere/wind-north-fps``/``wind-east-fps`` properties.
+
+Every field implements :class:`WindField`; arrays broadcast against each other.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class WindSample:
+    """Wind at a set of points.
+
+    ``velocity[..., i]`` is W_i (i = x east, y north, h up) in m/s; ``jacobian[..., i, j]`` is
+    ∂W_i/∂x_j in 1/s (j = x, y, h); ``time_derivative[..., i]`` is ∂W_i/∂t in m/s².
+    """
+
+    velocity: Array
+    jacobian: Array
+    time_derivative: Array
+
+
+class WindField(ABC):
+    """A wind field W(x, y, h, t); implementations must be analytic and vectorized."""
+
+    @abstractmethod
+    def velocity(self, x_m: ArrayLike, y_m: ArrayLike, h_m: ArrayLike, t_s: ArrayLike) -> Array:
+        """Wind velocity (..., 3) in m/s: east, north, up."""
+
+    @abstractmethod
+    def jacobian(self, x_m: ArrayLike, y_m: ArrayLike, h_m: ArrayLike, t_s: ArrayLike) -> Array:
+        """Spatial Jacobian (..., 3, 3) in 1/s: element [i, j] is ∂W_i/∂x_j."""
+
+    @abstractmethod
+    def time_derivative(self, x_m: ArrayLike, y_m: ArrayLike, h_m: ArrayLike, t_s: ArrayLike) -> Array:
+        """Local time derivative ∂W/∂t (..., 3) in m/s²."""
+
+    def sample(self, x_m: ArrayLike, y_m: ArrayLike, h_m: ArrayLike, t_s: ArrayLike) -> WindSample:
+        """Velocity, Jacobian and time derivative at the given points."""
+        return WindSample(
+            self.velocity(x_m, y_m, h_m, t_s),
+            self.jacobian(x_m, y_m, h_m, t_s),
+            self.time_derivative(x_m, y_m, h_m, t_s),
+        )
+
+    @property
+    def has_gradient(self) -> bool:
+        """False when the field is uniform and steady (its Jacobian and ∂W/∂t vanish)."""
+        return True
+
+
+def sincos_deg(angle_deg: float) -> tuple[float, float]:
+    """(sin, cos) of an angle in degrees, exact at multiples of 90° (cos 90° is 0, not 6e-17)."""
+    q, r = divmod(float(angle_deg), 90.0)
+    if r == 0.0:
+        return ((0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0))[int(q) % 4]
+    a = math.radians(angle_deg)
+    return math.sin(a), math.cos(a)
+
+
+def _shape(*args: ArrayLike) -> tuple[int, ...]:
+    return np.broadcast_shapes(*(np.shape(a) for a in args))
+
+
+@dataclass(frozen=True)
+class ConstantWind(WindField):
+    """Uniform, steady horizontal wind of ``speed_mps`` toward azimuth ``direction_deg``."""
+
+    speed_mps: float = 0.0
+    direction_deg: float = 90.0
+
+    def velocity(self, x_m, y_m, h_m, t_s):
+        s, c = sincos_deg(self.direction_deg)
+        out = np.zeros(_shape(x_m, y_m, h_m, t_s) + (3,))
+        out[..., 0] = self.speed_mps * s
+        out[..., 1] = self.speed_mps * c
+        return out
+
+    def jacobian(self, x_m, y_m, h_m, t_s):
+        return np.zeros(_shape(x_m, y_m, h_m, t_s) + (3, 3))
+
+    def time_derivative(self, x_m, y_m, h_m, t_s):
+        return np.zeros(_shape(x_m, y_m, h_m, t_s) + (3,))
+
+    @property
+    def has_gradient(self) -> bool:
+        return False
+
+
+@dataclass(frozen=True)
+class SinusoidalWind(WindField):
+    """The paper's field: W_m = W_m0 [1 + a_x sin(ω x) + a_y sin(ω y)], constant direction Ψ_w.
+
+    W_x = W_m sin Ψ_w, W_y = W_m cos Ψ_w, W_h = 0; steady. ``wavenumber_rad_per_m`` is ω
+    (the paper's spatial frequency ω_m, rad/m); the wavelength is 2π/ω.
+    """
+
+    mean_speed_mps: float = 9.5
+    direction_deg: float = 90.0
+    amplitude_x: float = 0.25
+    amplitude_y: float = 0.25
+    wavenumber_rad_per_m: float = 1.0e-3
+
+    def _magnitude_and_gradient(self, x_m, y_m):
+        w = self.wavenumber_rad_per_m
+        x = np.asarray(x_m, dtype=float)
+        y = np.asarray(y_m, dtype=float)
+        m = self.mean_speed_mps * (1.0 + self.amplitude_x * np.sin(w * x) + self.amplitude_y * np.sin(w * y))
+        dm_dx = self.mean_speed_mps * self.amplitude_x * w * np.cos(w * x)
+        dm_dy = self.mean_speed_mps * self.amplitude_y * w * np.cos(w * y)
+        return m, dm_dx, dm_dy
+
+    def velocity(self, x_m, y_m, h_m, t_s):
+        s, c = sincos_deg(self.direction_deg)
+        m, _, _ = self._magnitude_and_gradient(x_m, y_m)
+        out = np.zeros(_shape(x_m, y_m, h_m, t_s) + (3,))
+        out[..., 0] = m * s
+        out[..., 1] = m * c
+        return out
+
+    def jacobian(self, x_m, y_m, h_m, t_s):
+        s, c = sincos_deg(self.direction_deg)
+        _, dm_dx, dm_dy = self._magnitude_and_gradient(x_m, y_m)
+        out = np.zeros(_shape(x_m, y_m, h_m, t_s) + (3, 3))
+        out[..., 0, 0] = dm_dx * s
+        out[..., 0, 1] = dm_dy * s
+        out[..., 1, 0] = dm_dx * c
+        out[..., 1, 1] = dm_dy * c
+        return out
+
+    def time_derivative(self, x_m, y_m, h_m, t_s):
+        return np.zeros(_shape(x_m, y_m, h_m, t_s) + (3,))
+
+    @property
+    def has_gradient(self) -> bool:
+        return self.wavenumber_rad_per_m != 0.0 and (self.amplitude_x != 0.0 or self.amplitude_y != 0.0)
