@@ -62,13 +62,23 @@ class WindField(ABC):
         return True
 
 
-def sincos_deg(angle_deg: float) -> tuple[float, float]:
-    """(sin, cos) of an angle in degrees, exact at multiples of 90° (cos 90° is 0, not 6e-17)."""
-    q, r = divmod(float(angle_deg), 90.0)
-    if r == 0.0:
-        return ((0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0))[int(q) % 4]
-    a = math.radians(angle_deg)
-    return math.sin(a), math.cos(a)
+def sincos_deg(angle_deg):
+    """(sin, cos) of angles in degrees, exact at multiples of 90° (cos 90° is 0, not 6e-17).
+
+    Accepts a scalar (returns floats) or an array (returns arrays).
+    """
+    if np.ndim(angle_deg) == 0:
+        q, r = divmod(float(angle_deg), 90.0)
+        if r == 0.0:
+            return ((0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0))[int(q) % 4]
+        a = math.radians(angle_deg)
+        return math.sin(a), math.cos(a)
+    a = np.asarray(angle_deg, dtype=float)
+    s, c = np.sin(np.radians(a)), np.cos(np.radians(a))
+    exact = np.mod(a, 90.0) == 0.0
+    s = np.where(exact, np.round(s), s)
+    c = np.where(exact, np.round(c), c)
+    return s + 0.0, c + 0.0
 
 
 def _shape(*args: ArrayLike) -> tuple[int, ...]:
@@ -103,6 +113,9 @@ class ConstantWind(WindField):
 @dataclass(frozen=True)
 class SinusoidalWind(WindField):
     """The paper's field: W_m = W_m0 [1 + a_x sin(ω x) + a_y sin(ω y)], constant direction Ψ_w.
+
+    Parameters may also be arrays of shape (n,): then the object describes n fields, one per
+    flight of a batch, evaluated at points of shape (n,).
 
     W_x = W_m sin Ψ_w, W_y = W_m cos Ψ_w, W_h = 0; steady. ``wavenumber_rad_per_m`` is ω
     (the paper's spatial frequency ω_m, rad/m); the wavelength is 2π/ω.
@@ -146,4 +159,5 @@ class SinusoidalWind(WindField):
 
     @property
     def has_gradient(self) -> bool:
-        return self.wavenumber_rad_per_m != 0.0 and (self.amplitude_x != 0.0 or self.amplitude_y != 0.0)
+        a = np.abs(self.amplitude_x) + np.abs(self.amplitude_y)
+        return bool(np.any((np.asarray(self.wavenumber_rad_per_m) != 0.0) & (a * self.mean_speed_mps != 0.0)))

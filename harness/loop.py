@@ -1,0 +1,237 @@
+"""The guidance loop: one implementation that flies any :class:`harness.plant.Plant`.
+
+Every Δt the loop observes the plant, samples the wind and its gradients at each aircraft
+(true values: in-situ measurement is assumed perfect, as in the paper), asks the guidance law
+for adjustments, sends airspeed and heading commands, and lets the plant track them for Δt.
+It checks every flight's health at each update and at the end and evaluates the paper's mean
+power (1/t_f)∫T·V dt beside an energy-corrected mean power.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from harness.guidance import FirstOrderGuidance, strategy_masks
+from harness.plant import HISTORY_COLUMNS, Array, InitialConditions, Plant
+from harness.wind import WindField
+
+
+@dataclass(frozen=True)
+class LoopSettings:
+    """How the loop flies and evaluates (SI)."""
+
+    update_interval_s: float = 10.0
+    updates: int = 50
+    adjust_from: str = "state"  # state | command
+    altitude_band_m: float = 50.0
+    history_interval_s: float | None = None  # None: no time history
+    gravity_mps2: float = 9.80665
+
+
+@dataclass
+class GuidedFlights:
+    """Results of a batch of guided flights; per-flight arrays of shape (n,), units in names.
+
+    ``mean_power_w`` is the paper's measure (1/t_f)∫T·V dt; ``energy_corrected_mean_power_w``
+    adds the loss of mechanical energy m g (h_0 - h_f) + ½ m (V_0² - V_f²) (air-relative
+    kinetic energy) over t_f, so sinking or slowing down earns nothing. Failed flights have NaN
+    means, ``status`` 'failed', a ``reason`` and their partial ``flown_s``.
+    """
+
+    strategy: NDArray[np.str_]
+    initial_heading_deg: Array
+    status: NDArray[np.str_]
+    reason: list[str]
+    flown_s: Array
+    thrust_energy_j: Array
+    shaft_energy_j: Array
+    mean_power_w: Array
+    energy_corrected_mean_power_w: Array
+    shaft_mean_power_w: Array
+    altitude_change_m: Array
+    airspeed_change_mps: Array
+    updates: pd.DataFrame = field(repr=False)  # one row per flight and update
+    history: pd.DataFrame | None = field(default=None, repr=False)  # one row per flight and sample
+
+    def to_frame(self) -> pd.DataFrame:
+        """Per-flight table (one row a flight)."""
+        return pd.DataFrame(
+            {
+                "strategy": self.strategy,
+                "initial_heading_deg": self.initial_heading_deg,
+                "mean_power_w": self.mean_power_w,
+                "energy_corrected_mean_power_w": self.energy_corrected_mean_power_w,
+                "shaft_mean_power_w": self.shaft_mean_power_w,
+                "altitude_change_m": self.altitude_change_m,
+                "airspeed_change_mps": self.airspeed_change_mps,
+                "flown_s": self.flown_s,
+                "status": self.status,
+                "reason": self.reason,
+            }
+        )
+
+
+def _wrap(a):
+    return np.mod(np.asarray(a) + math.pi, 2.0 * math.pi) - math.pi
+
+
+def fly_guided(
+    plant: Plant,
+    wind: WindField,
+    law: FirstOrderGuidance,
+    strategies,
+    initial: InitialConditions,
+    reference_airspeed_mps,
+    mass_kg: float,
+    settings: LoopSettings,
+) -> GuidedFlights:
+    """Fly ``plant`` under the guidance ``law`` for ``settings.updates`` updates of Δt.
+
+    ``strategies`` (n,) names each flight's strategy: ``reference`` holds the reference airspeed
+    and the initial heading; ``airspeed`` adjusts the airspeed command only (heading command
+    stays the initial heading); ``heading`` adjusts the heading only (airspeed command stays the
+    reference); ``both`` adjusts both. The base of an adjustment is the current state or the
+    previous command (``settings.adjust_from``).
+    """
+    n = plant.n_flights
+    strategies = np.broadcast_to(np.asarray(strategies), (n,))
+    adj_v, adj_psi = strategy_masks(strategies)
+    if settings.adjust_from not in ("state", "command"):
+        raise ValueError(f"adjust_from must be 'state' or 'command', got {settings.adjust_from!r}")
+    dt = float(settings.update_interval_s)
+    v_ref = np.broadcast_to(np.asarray(reference_airspeed_mps, float), (n,)).copy()
+    h0 = np.asarray(initial.altitude_m, float).copy()
+
+    plant.reset(initial)
+    alive = np.ones(n, bool)
+    reason = [""] * n
+    flown = np.zeros(n)
+    e_thrust = np.zeros(n)
+    e_shaft = np.zeros(n)
+    final_h = np.full(n, np.nan)
+    final_v = np.full(n, np.nan)
+
+    v_cmd = v_ref.copy()
+    psi_cmd = np.asarray(initial.heading_rad, float).copy()
+    psi0 = psi_cmd.copy()
+    log_rows: list[dict[str, Array]] = []
+    history: list[dict[str, Array]] = []
+    sub = _substeps(dt, settings.history_interval_s, plant.step_s)
+
+    def check(t_now: float) -> None:
+        ok, why = plant.health()
+        s = plant.state()
+        with np.errstate(invalid="ignore"):
+            band = np.abs(s.altitude_m - h0) <= settings.altitude_band_m
+        finite = (
+            np.isfinite(s.airspeed_mps) & np.isfinite(s.altitude_m) & np.isfinite(plant.thrust_energy_j())
+        )
+        was = alive.copy()
+        e_thrust[was] = plant.thrust_energy_j()[was]
+        e_shaft[was] = plant.shaft_energy_j()[was]
+        flown[was] = t_now
+        final_h[was] = s.altitude_m[was]
+        final_v[was] = s.airspeed_mps[was]
+        newly = was & ~(ok & band & finite)
+        for i in np.flatnonzero(newly):
+            if not finite[i]:
+                r = "NaN state"
+            elif not ok[i]:
+                r = why[i]
+            else:
+                r = f"altitude {s.altitude_m[i] - h0[i]:+.1f} m outside the ±{settings.altitude_band_m:g} m band"
+            reason[i] = f"{r} (found at t={t_now:.1f} s)"
+        alive[newly] = False
+
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        if sub:
+            history.append(plant.record())
+        for k in range(settings.updates):
+            t_now = k * dt
+            s = plant.state()
+            sample = wind.sample(s.x_east_m, s.y_north_m, s.altitude_m, s.t_s)
+            if settings.adjust_from == "state":
+                base_v, base_psi = s.airspeed_mps, s.heading_rad
+            else:
+                base_v, base_psi = v_cmd, psi_cmd
+            a = law.adjust(base_v, base_psi, sample, adj_v, adj_psi)
+            v_cmd = np.where(adj_v, base_v + a.airspeed_step_mps, v_ref)
+            psi_cmd = np.where(adj_psi, _wrap(base_psi + a.heading_step_rad), psi0)
+            log_rows.append(
+                {
+                    "update": np.full(n, k),
+                    "t_s": np.full(n, t_now),
+                    "airspeed_mps": s.airspeed_mps,
+                    "heading_deg": np.degrees(np.mod(s.heading_rad, 2 * math.pi)),
+                    "airspeed_cmd_mps": v_cmd,
+                    "heading_cmd_deg": np.degrees(np.mod(psi_cmd, 2 * math.pi)),
+                    "grad_airspeed": a.grad_airspeed,
+                    "grad_heading": a.grad_heading,
+                    "q2d_guarded": a.q2d_guarded,
+                }
+            )
+            plant.command(v_cmd, psi_cmd, h0)
+            if sub:
+                for _ in range(sub[1]):
+                    plant.advance(sub[0])
+                    history.append(plant.record())
+            else:
+                plant.advance(dt)
+            check((k + 1) * dt)
+
+    t_f = settings.updates * dt
+    g = settings.gravity_mps2
+    v0 = np.asarray(initial.airspeed_mps, float)
+    ok = alive
+    nan = np.full(n, np.nan)
+    d_mech = mass_kg * g * (final_h - h0) + 0.5 * mass_kg * (final_v**2 - v0**2)
+    updates_df = _stack(log_rows)
+    hist_df = _stack(history, columns=HISTORY_COLUMNS) if history else None
+    return GuidedFlights(
+        strategy=strategies.copy(),
+        initial_heading_deg=np.degrees(np.mod(psi0, 2 * math.pi)),
+        status=np.where(ok, "ok", "failed"),
+        reason=reason,
+        flown_s=flown,
+        thrust_energy_j=e_thrust,
+        shaft_energy_j=e_shaft,
+        mean_power_w=np.where(ok, e_thrust / t_f, nan),
+        energy_corrected_mean_power_w=np.where(ok, (e_thrust - d_mech) / t_f, nan),
+        shaft_mean_power_w=np.where(ok, e_shaft / t_f, nan),
+        altitude_change_m=final_h - h0,
+        airspeed_change_mps=final_v - v0,
+        updates=updates_df,
+        history=hist_df,
+    )
+
+
+def _substeps(dt: float, interval: float | None, step: float) -> tuple[float, int] | None:
+    """(chunk duration, chunks per update) for recording a history, or None."""
+    if not interval:
+        return None
+    per = max(1, round(dt / interval))
+    chunk = dt / per
+    steps = chunk / step
+    if abs(steps - round(steps)) > 1e-9 * max(1.0, steps):
+        # snap to a whole number of plant steps that divides the update interval
+        total = round(dt / step)
+        per = max(d for d in range(1, total + 1) if total % d == 0 and d <= per)
+        chunk = dt / per
+    return chunk, per
+
+
+def _stack(rows: list[dict[str, Array]], columns=None) -> pd.DataFrame:
+    """Stack per-time rows of (n,) arrays into a long frame with a ``flight`` index column."""
+    if not rows:
+        return pd.DataFrame()
+    n = len(next(iter(rows[0].values())))
+    cols = list(columns) if columns is not None else list(rows[0])
+    data = {"flight": np.tile(np.arange(n), len(rows))}
+    for c in cols:
+        data[c] = np.concatenate([np.broadcast_to(r[c], (n,)) for r in rows])
+    return pd.DataFrame(data)

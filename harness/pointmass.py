@@ -1,0 +1,303 @@
+"""The paper's normalized 3-D point-mass model with feedback-linearized tracking, batched.
+
+State of each flight (normalized, see :class:`harness.vehicle.Normalization`):
+V̄ true airspeed, Ψ heading (rad, clockwise from north), γ air-relative flight-path angle (rad),
+x̄ east, ȳ north, h̄ up, Ē = ∫ P̄ dt̄ thrust energy. Controls: thrust power P̄ = T̄ V̄, lift
+coefficient C_L and bank μ, set every evaluation by the feedback-linearizing tracking laws of
+the paper (first-order airspeed, heading and flight-path responses with gains K_V, K_Ψ, K_γ).
+
+Equations (Eqs. VdotNormalized ... HdotNormalized; derivation of the wind-rate terms from
+Newton's law in docs/pointmass-derivation.md)::
+
+    V̄'  = P̄/V̄ - ρ̄ V̄² (C_D0 + K C_L²) - sin γ - W̄_V'
+    Ψ'  = ρ̄ V̄ C_L sin μ / cos γ - W̄_Ψ' / (V̄ cos γ)
+    γ'  = ρ̄ V̄ C_L cos μ - cos γ / V̄ + W̄_γ' / V̄
+    x̄'  = V̄ cos γ sin Ψ + W̄_x,  ȳ' = V̄ cos γ cos Ψ + W̄_y,  h̄' = V̄ sin γ + W̄_h
+
+with Ẇ = J·(dr/dt) + ∂W/∂t the wind rate along the path, and
+W̄_V' = Ẇ·e_V/g, W̄_Ψ' = Ẇ·e_Ψ/g, W̄_γ' = -Ẇ·e_γ/g, where e_V = (cosγ sinΨ, cosγ cosΨ, sinγ),
+e_Ψ = (cosΨ, -sinΨ, 0), e_γ = (-sinγ sinΨ, -sinγ cosΨ, cosγ).
+
+Saturation priority (documented choice; the paper lists the limits but not what gives way):
+the tracking laws ask for a lift vector with vertical part N_v = ρ̄V̄²C_L cos μ and horizontal
+part N_h = ρ̄V̄²C_L sin μ. (1) The bank limit |μ| ≤ μ_max shrinks N_h (altitude is kept, the turn
+is slower). (2) C_L ≤ C_Lmax shrinks N_h further (turn gives way first); only if the vertical
+part alone needs more than C_Lmax does N_v shrink (the aircraft then sinks). (3) C_L ≥ C_Lmin
+(and N_v ≥ 0). (4) Power is clipped to [P_min, P_max] last: airspeed tracking gives way.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from harness.atmosphere import G0_MPS2
+from harness.plant import HISTORY_COLUMNS, Array, InitialConditions, Plant, PlantState
+from harness.vehicle import Normalization, Vehicle
+from harness.wind import ConstantWind, SinusoidalWind, WindField, sincos_deg
+
+# rows of the stacked state array
+_V, _PSI, _GAM, _X, _Y, _H, _E = range(7)
+N_STATE = 7
+
+
+class PointMassPlant(Plant):
+    """n point-mass flights integrated together with RK4 (normalized units inside, SI outside).
+
+    Parameters
+    ----------
+    n_flights: number of flights in the batch.
+    wind: the wind field (parameters of a :class:`SinusoidalWind` may be arrays (n,)).
+    vehicle: the vehicle; ``rho_kgpm3`` the air density (kg/m³).
+    step_s: RK4 step (s); ``Δt/steps_per_update`` in the paper's evaluation.
+    characteristic_speed_mps: V_n of the normalization (default V*); results do not depend on it.
+    tracking_gains_per_s: (K_V, K_Ψ, K_γ) in 1/s.
+    """
+
+    model = "pointmass"
+
+    def __init__(
+        self,
+        n_flights: int,
+        wind: WindField,
+        vehicle: Vehicle,
+        rho_kgpm3: float,
+        step_s: float,
+        *,
+        characteristic_speed_mps: float | None = None,
+        tracking_gains_per_s: tuple[float, float, float] = (0.5, 0.5, 0.5),
+        gravity_mps2: float = G0_MPS2,
+    ):
+        if step_s <= 0:
+            raise ValueError("step_s must be positive")
+        self._n = int(n_flights)
+        self.wind = wind
+        self.vehicle = vehicle
+        self.norm = Normalization.for_vehicle(vehicle, rho_kgpm3, characteristic_speed_mps, gravity_mps2)
+        self._step_s = float(step_s)
+        self._h = step_s / self.norm.time_s  # normalized step
+        tn = self.norm.time_s
+        self._kv, self._kpsi, self._kgam = (k * tn for k in tracking_gains_per_s)
+        self._rho = self.norm.rho_bar
+        self._cd0 = vehicle.cd0
+        self._k = vehicle.k_induced
+        self._clmax = vehicle.cl_max
+        self._clmin = vehicle.cl_min
+        self._tan_mu = math.tan(vehicle.bank_max_rad)
+        self._pmax = vehicle.p_max_w / self.norm.power_w
+        self._pmin = vehicle.p_min_w / self.norm.power_w
+        self._wind_fn = self._make_wind_fn(wind)
+        self._y = np.zeros((N_STATE, self._n))
+        self._t = 0.0
+        self._vc = np.zeros(self._n)
+        self._psic = np.zeros(self._n)
+        self._hc_m = np.zeros(self._n)
+        self._gamc = np.zeros(self._n)  # the paper holds γ_c = 0 (no altitude feedback)
+
+    # ------------------------------------------------------------------ wind
+    def _make_wind_fn(self, wind: WindField):
+        """Return f(x̄, ȳ, h̄, t̄) -> (W̄x, W̄y, W̄h, J̄ (3x3 of arrays or None), ∂W̄/∂t̄ or None)."""
+        vn, g, L, tn = self.norm.v_n_mps, self.norm.g_mps2, self.norm.length_m, self.norm.time_s
+        if isinstance(wind, ConstantWind):
+            s, c = sincos_deg(wind.direction_deg)
+            wx, wy = wind.speed_mps * s / vn, wind.speed_mps * c / vn
+
+            def const(xb, yb, hb, tb):
+                return wx, wy, 0.0, None
+
+            return const
+        if isinstance(wind, SinusoidalWind):
+            s, c = sincos_deg(wind.direction_deg)
+            m0 = np.asarray(wind.mean_speed_mps, float) / vn
+            ax = np.asarray(wind.amplitude_x, float)
+            ay = np.asarray(wind.amplitude_y, float)
+            om = np.asarray(wind.wavenumber_rad_per_m, float) * L  # rad per normalized length
+            sx, sy = s * 1.0, c * 1.0
+
+            def sinus(xb, yb, hb, tb):
+                ox, oy = om * xb, om * yb
+                m = m0 * (1.0 + ax * np.sin(ox) + ay * np.sin(oy))
+                mx = m0 * ax * om * np.cos(ox)
+                my = m0 * ay * om * np.cos(oy)
+                # J̄ = [[mx sx, my sx, 0], [mx sy, my sy, 0], [0, 0, 0]] as a rank-one "m-gradient"
+                return m * sx, m * sy, 0.0, (mx, my, sx, sy)
+
+            return sinus
+
+        def generic(xb, yb, hb, tb):
+            w = wind.velocity(xb * L, yb * L, hb * L, tb * tn) / vn
+            j = wind.jacobian(xb * L, yb * L, hb * L, tb * tn) * (vn / g)
+            wt = wind.time_derivative(xb * L, yb * L, hb * L, tb * tn) / g
+            return w[..., 0], w[..., 1], w[..., 2], (j, wt)
+
+        return generic
+
+    # ------------------------------------------------------------- dynamics
+    def _controls_and_rates(self, y: Array, tb: float):
+        """Evaluate tracking laws, saturations and state derivatives at normalized state y."""
+        v, psi, gam, xb, yb, hb = y[_V], y[_PSI], y[_GAM], y[_X], y[_Y], y[_H]
+        sp, cp = np.sin(psi), np.cos(psi)
+        sg, cg = np.sin(gam), np.cos(gam)
+        wx, wy, wh, grad = self._wind_fn(xb, yb, hb, tb)
+        xd = v * cg * sp + wx
+        yd = v * cg * cp + wy
+        hd = v * sg + wh
+        if grad is None:
+            wv = wpsi = wgam = 0.0
+        elif len(grad) == 4:  # sinusoidal, constant direction (sx, sy): Ẇ = (mx ẋ + my ẏ)(sx, sy, 0)
+            mx, my, sx, sy = grad
+            mdot = mx * xd + my * yd
+            wdx, wdy = mdot * sx, mdot * sy
+            wv = wdx * cg * sp + wdy * cg * cp
+            wpsi = wdx * cp - wdy * sp
+            wgam = wdx * sg * sp + wdy * sg * cp
+        else:
+            j, wt = grad
+            wdx = j[..., 0, 0] * xd + j[..., 0, 1] * yd + j[..., 0, 2] * hd + wt[..., 0]
+            wdy = j[..., 1, 0] * xd + j[..., 1, 1] * yd + j[..., 1, 2] * hd + wt[..., 1]
+            wdh = j[..., 2, 0] * xd + j[..., 2, 1] * yd + j[..., 2, 2] * hd + wt[..., 2]
+            wv = wdx * cg * sp + wdy * cg * cp + wdh * sg
+            wpsi = wdx * cp - wdy * sp
+            wgam = wdx * sg * sp + wdy * sg * cp - wdh * cg
+
+        q = self._rho * v * v
+        epsi = np.mod(psi - self._psic + math.pi, 2.0 * math.pi) - math.pi
+        n_h = wpsi - v * cg * self._kpsi * epsi
+        n_v = cg - wgam - v * self._kgam * (gam - self._gamc)
+        # (3) lift cannot point down: N_v >= 0
+        n_v = np.maximum(n_v, 0.0)
+        # (1) bank limit
+        lim = n_v * self._tan_mu
+        n_h = np.clip(n_h, -lim, lim)
+        # (2) C_L <= C_Lmax: turn gives way first, then the vertical part
+        lmax = self._clmax * q
+        n_v = np.minimum(n_v, lmax)
+        hmax = np.sqrt(np.maximum(lmax * lmax - n_v * n_v, 0.0))
+        n_h = np.clip(n_h, -hmax, hmax)
+        # (3) C_L >= C_Lmin, keeping the bank angle (wings level if there is no lift direction)
+        lift = np.hypot(n_h, n_v)
+        if self._clmin > 0.0:
+            lmin = self._clmin * q
+            scale = np.where(lift < lmin, lmin / np.where(lift > 0, lift, 1.0), 1.0)
+            n_v = np.where(lift > 0, n_v * scale, lmin)
+            n_h = n_h * scale
+            lift = np.hypot(n_h, n_v)
+        cl = lift / q
+        drag = q * (self._cd0 + self._k * cl * cl)
+        thrust = -self._kv * (v - self._vc) + drag + sg + wv
+        # (4) power limits
+        p = np.clip(thrust * v, self._pmin, self._pmax)
+        dy = np.empty_like(y)
+        dy[_V] = p / v - drag - sg - wv
+        dy[_PSI] = (n_h - wpsi) / (v * cg)
+        dy[_GAM] = (n_v - cg + wgam) / v
+        dy[_X] = xd
+        dy[_Y] = yd
+        dy[_H] = hd
+        dy[_E] = p
+        return dy, p, cl, np.arctan2(n_h, n_v), (wx, wy, wh)
+
+    def _rk4(self, y: Array, tb: float, h: float) -> Array:
+        f = self._controls_and_rates
+        k1 = f(y, tb)[0]
+        k2 = f(y + 0.5 * h * k1, tb + 0.5 * h)[0]
+        k3 = f(y + 0.5 * h * k2, tb + 0.5 * h)[0]
+        k4 = f(y + h * k3, tb + h)[0]
+        return y + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4)
+
+    # -------------------------------------------------------------- contract
+    @property
+    def n_flights(self) -> int:
+        return self._n
+
+    @property
+    def step_s(self) -> float:
+        return self._step_s
+
+    def reset(self, initial: InitialConditions) -> None:
+        if initial.n != self._n:
+            raise ValueError(f"initial conditions for {initial.n} flights, plant has {self._n}")
+        L, vn = self.norm.length_m, self.norm.v_n_mps
+        y = np.zeros((N_STATE, self._n))
+        y[_V] = initial.airspeed_mps / vn
+        y[_PSI] = initial.heading_rad
+        y[_X] = initial.x_east_m / L
+        y[_Y] = initial.y_north_m / L
+        y[_H] = initial.altitude_m / L
+        self._y = y
+        self._t = 0.0
+        self._vc = y[_V].copy()
+        self._psic = y[_PSI].copy()
+        self._hc_m = np.asarray(initial.altitude_m, float).copy()
+
+    def state(self) -> PlantState:
+        y, L, vn = self._y, self.norm.length_m, self.norm.v_n_mps
+        _, _, _, mu, _ = self._controls_and_rates(y, self._t)
+        return PlantState(
+            t_s=np.full(self._n, self._t * self.norm.time_s),
+            x_east_m=y[_X] * L,
+            y_north_m=y[_Y] * L,
+            altitude_m=y[_H] * L,
+            airspeed_mps=y[_V] * vn,
+            heading_rad=y[_PSI].copy(),
+            flight_path_rad=y[_GAM].copy(),
+            bank_rad=mu,
+        )
+
+    def command(self, airspeed_mps: Array, heading_rad: Array, altitude_m: Array) -> None:
+        self._vc = np.broadcast_to(np.asarray(airspeed_mps, float) / self.norm.v_n_mps, (self._n,)).copy()
+        self._psic = np.broadcast_to(np.asarray(heading_rad, float), (self._n,)).copy()
+        self._hc_m = np.broadcast_to(np.asarray(altitude_m, float), (self._n,)).copy()
+
+    def advance(self, duration_s: float) -> None:
+        steps = round(duration_s / self._step_s)
+        if steps < 0 or abs(steps * self._step_s - duration_s) > 1e-9 * max(1.0, duration_s):
+            raise ValueError(f"duration {duration_s} s is not a whole number of {self._step_s} s steps")
+        h = self._h
+        y, t = self._y, self._t
+        for _ in range(steps):
+            y = self._rk4(y, t, h)
+            t += h
+        self._y, self._t = y, t
+
+    def thrust_energy_j(self) -> Array:
+        return self._y[_E] * self.norm.power_w * self.norm.time_s
+
+    def health(self):
+        finite = np.all(np.isfinite(self._y), axis=0)
+        ok = finite & (self._y[_V] > 0.0)
+        reasons = [
+            "" if o else ("NaN state" if not f else "airspeed <= 0") for o, f in zip(ok, finite, strict=True)
+        ]
+        return ok, reasons
+
+    def record(self) -> dict[str, Array]:
+        y, L, vn = self._y, self.norm.length_m, self.norm.v_n_mps
+        _, p, cl, mu, (wx, wy, wh) = self._controls_and_rates(y, self._t)
+        pw = p * self.norm.power_w
+        n = self._n
+        row = {
+            "t_s": np.full(n, self._t * self.norm.time_s),
+            "x_east_m": y[_X] * L,
+            "y_north_m": y[_Y] * L,
+            "altitude_m": y[_H] * L,
+            "airspeed_mps": y[_V] * vn,
+            "heading_deg": np.degrees(np.mod(y[_PSI], 2 * math.pi)),
+            "flight_path_deg": np.degrees(y[_GAM]),
+            "bank_deg": np.degrees(mu),
+            "alpha_deg": np.full(n, np.nan),
+            "cl": cl,
+            "throttle": pw / self.vehicle.p_max_w,
+            "thrust_power_w": pw,
+            "shaft_power_w": pw,
+            "prop_efficiency": np.ones(n),
+            "wind_east_mps": np.broadcast_to(wx * vn, (n,)).astype(float),
+            "wind_north_mps": np.broadcast_to(wy * vn, (n,)).astype(float),
+            "wind_up_mps": np.broadcast_to(np.asarray(wh) * vn, (n,)).astype(float),
+            "airspeed_cmd_mps": self._vc * vn,
+            "heading_cmd_deg": np.degrees(np.mod(self._psic, 2 * math.pi)),
+            "altitude_cmd_m": self._hc_m.copy(),
+        }
+        assert tuple(row) == HISTORY_COLUMNS
+        return row
