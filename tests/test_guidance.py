@@ -1,0 +1,137 @@
+"""The guidance law: gradients, the sign-step law, and zero benefit without a wind gradient."""
+
+import math
+
+import numpy as np
+import pytest
+
+from harness.guidance import (
+    STRATEGIES,
+    FirstOrderGuidance,
+    GuidanceSettings,
+    ProjectionInputs,
+    gradient_closed_form,
+    gradient_numerical,
+    projected_power,
+    sign_step,
+)
+from harness.loop import LoopSettings, fly_guided
+from harness.plant import InitialConditions
+from harness.pointmass import PointMassPlant
+from harness.vehicle import Normalization
+from harness.wind import ConstantWind, SinusoidalWind
+
+
+def _inputs(norm, wind, rng, n=400, headings=None):
+    x, y = rng.uniform(-8000, 8000, (2, n))
+    psi = np.radians(np.arange(n) * 5.0 % 360.0) if headings is None else headings
+    v0 = rng.uniform(19.0, 30.0, n)
+    return ProjectionInputs.from_sample(v0, psi, wind.sample(x, y, 0 * x, 0 * x), 10.0, norm)
+
+
+@pytest.mark.parametrize("wavenumber", [3e-4, 1e-3, 1e-2, 6.3e-2])
+@pytest.mark.parametrize("direction", [90.0, 30.0])
+def test_closed_form_equals_numerical_gradient(vehicle, rho, rng, wavenumber, direction):
+    norm = Normalization.for_vehicle(vehicle, rho)
+    wind = SinusoidalWind(mean_speed_mps=9.5, direction_deg=direction, amplitude_x=0.25, amplitude_y=0.4,
+                          wavenumber_rad_per_m=wavenumber)  # fmt: skip
+    x = _inputs(norm, wind, rng)
+    args = (norm.rho_bar, vehicle.cd0, vehicle.k_induced)
+    cf = gradient_closed_form(x, *args)
+    nu = gradient_numerical(x, *args, step=1e-5)
+    # central differences at step 1e-5 on a function of order 1: error ~ 1e-10 (truncation + round-off)
+    for a, b in zip(cf, nu, strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-7, atol=1e-8)
+
+
+def test_closed_form_has_no_nan_at_cardinal_headings(vehicle, rho, rng):
+    """The paper's tan/cot form is 0·∞ at 0° and 90°; ours is finite and continuous there."""
+    norm = Normalization.for_vehicle(vehicle, rho)
+    wind = SinusoidalWind(mean_speed_mps=9.5, direction_deg=90.0, wavenumber_rad_per_m=2e-3)
+    heads = np.radians(np.repeat([0.0, 90.0, 180.0, 270.0], 5) + np.tile([-1e-7, 0, 1e-7, 0, 0], 4))
+    x = _inputs(norm, wind, np.random.default_rng(1), n=len(heads), headings=heads)
+    x = ProjectionInputs(**{**x.__dict__, "v0": np.full(len(heads), x.v0[0])})
+    g_v, g_psi = gradient_closed_form(x, norm.rho_bar, vehicle.cd0, vehicle.k_induced)
+    assert np.all(np.isfinite(g_v)) and np.all(np.isfinite(g_psi))
+
+
+def test_gradient_vanishes_at_v_star_without_wind_gradient(vehicle, rho, v_star):
+    norm = Normalization.for_vehicle(vehicle, rho)
+    psi = np.radians(np.arange(0, 360, 5.0))
+    for wind in (ConstantWind(0.0), ConstantWind(9.5, 90.0)):
+        x = ProjectionInputs.from_sample(
+            np.full(psi.shape, v_star), psi, wind.sample(psi * 0, 0, 0, 0), 10.0, norm
+        )
+        g_v, g_psi = gradient_closed_form(x, norm.rho_bar, vehicle.cd0, vehicle.k_induced)
+        assert np.max(np.abs(g_v)) < 1e-12 and np.max(np.abs(g_psi)) < 1e-12
+
+
+def test_projected_power_at_zero_adjustment_in_still_air_is_polar_power(vehicle, rho, v_star):
+    norm = Normalization.for_vehicle(vehicle, rho)
+    x = ProjectionInputs.from_sample(np.array([v_star, 30.0]), np.zeros(2), ConstantWind(0.0).sample(np.zeros(2), 0, 0, 0),
+                                     10.0, norm)  # fmt: skip
+    p = projected_power(0.0, 0.0, x, norm.rho_bar, vehicle.cd0, vehicle.k_induced) * norm.power_w
+    np.testing.assert_allclose(p, vehicle.level_power_w(np.array([v_star, 30.0]), rho), rtol=1e-12)
+
+
+def test_sign_step_law():
+    lower, upper = np.full(5, -1.524), np.full(5, 1.524)
+    g = np.array([1e-3, -1e-3, 5e-5, -5e-5, 1e-4])
+    out = sign_step(g, 1e-4, 0.5, lower, upper)
+    np.testing.assert_array_equal(out, [-0.762, 0.762, 0.0, 0.0, -0.762])
+
+
+def test_bounds_respect_speed_limits(vehicle, rho):
+    norm = Normalization.for_vehicle(vehicle, rho)
+    law = FirstOrderGuidance(vehicle, norm, GuidanceSettings(min_airspeed_mps=20.69, max_airspeed_mps=41.0))
+    wind = SinusoidalWind(wavenumber_rad_per_m=1e-3)
+    n = 2
+    s = wind.sample(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
+    # at 20.8 m/s the power gradient is negative (below V*): the law speeds up by eta * 1.524;
+    # at 40.9 m/s it is positive: it slows down by eta * 1.524
+    a = law.adjust(np.array([20.8, 40.9]), np.zeros(n), s, np.ones(n, bool), np.zeros(n, bool))
+    np.testing.assert_allclose(a.airspeed_step_mps, [0.762, -0.762])
+    a = law.adjust(np.array([20.0, 41.0]), np.zeros(n), s, np.ones(n, bool), np.zeros(n, bool))
+    np.testing.assert_allclose(a.airspeed_step_mps, [0.762, -0.762])
+    a = law.adjust(np.array([40.5, 40.5]), np.zeros(n), s, np.ones(n, bool), np.zeros(n, bool))
+    np.testing.assert_allclose(a.airspeed_step_mps, [-0.762, -0.762])
+    # heading is not adjusted for an airspeed-only strategy
+    np.testing.assert_array_equal(a.heading_step_rad, 0.0)
+
+
+def _study(vehicle, rho, v_star, wind, adjust_from="state"):
+    heads = np.arange(0.0, 360.0, 15.0)
+    strat = np.repeat(np.array(STRATEGIES), len(heads))
+    hd = np.tile(heads, len(STRATEGIES))
+    n = len(strat)
+    plant = PointMassPlant(n, wind, vehicle, rho, 0.2)
+    law = FirstOrderGuidance(vehicle, plant.norm, GuidanceSettings())
+    ic = InitialConditions.broadcast(n, x_east_m=0.0, y_north_m=0.0, altitude_m=0.0, airspeed_mps=v_star,
+                                     heading_rad=np.radians(hd))  # fmt: skip
+    res = fly_guided(plant, wind, law, strat, ic, v_star, vehicle.mass_kg,
+                     LoopSettings(updates=10, adjust_from=adjust_from))  # fmt: skip
+    df = res.to_frame()
+    assert (df.status == "ok").all()
+    return df.groupby("strategy")[["mean_power_w", "energy_corrected_mean_power_w"]].mean()
+
+
+@pytest.mark.parametrize("wind", [ConstantWind(0.0), ConstantWind(9.5, 90.0), ConstantWind(6.0, 211.0)],
+                         ids=["zero", "constant-east", "constant-211"])  # fmt: skip
+@pytest.mark.parametrize("adjust_from", ["state", "command"])
+def test_no_wind_gradient_gives_exactly_zero_benefit(vehicle, rho, v_star, wind, adjust_from):
+    m = _study(vehicle, rho, v_star, wind, adjust_from)
+    for s in STRATEGIES:
+        assert m.loc[s, "mean_power_w"] == m.loc["reference", "mean_power_w"]  # exactly: B_i = 0
+        assert (
+            m.loc[s, "energy_corrected_mean_power_w"] == m.loc["reference", "energy_corrected_mean_power_w"]
+        )
+    assert m.loc["reference", "mean_power_w"] == pytest.approx(vehicle.level_power_w(v_star, rho), rel=1e-9)
+
+
+def test_guidance_changes_power_in_sinusoidal_wind(vehicle, rho, v_star):
+    """Sanity: with a wind gradient the strategies differ from the reference (the test above
+    is not passing because the law never acts)."""
+    m = _study(vehicle, rho, v_star, SinusoidalWind(wavenumber_rad_per_m=1e-3))
+    for s in ("airspeed", "heading", "both"):
+        assert m.loc[s, "mean_power_w"] != m.loc["reference", "mean_power_w"]
+    assert math.isfinite(m.loc["both", "mean_power_w"])

@@ -1,0 +1,62 @@
+"""Vehicle numbers, V* and the drag polar; wind field derivatives."""
+
+import math
+
+import numpy as np
+import pytest
+
+from harness.atmosphere import isa_density
+from harness.vehicle import Normalization
+from harness.wind import ConstantWind, SinusoidalWind
+
+
+def test_isa_sea_level_and_11km():
+    assert isa_density(0.0) == pytest.approx(1.225, rel=1e-4)
+    assert isa_density(11000.0) == pytest.approx(0.3639, rel=1e-3)
+
+
+def test_v_star_minimizes_polar_power(vehicle, rho, v_star):
+    # V* of the paper, (K/(3 rho_bar^2 C_D0))^(1/4) in normalized units, is ~21.6 m/s at ISA sea level
+    norm = Normalization.for_vehicle(vehicle, rho)
+    v_bar = (vehicle.k_induced / (3 * norm.rho_bar**2 * vehicle.cd0)) ** 0.25
+    assert v_bar * norm.v_n_mps == pytest.approx(v_star, rel=1e-12)
+    assert v_star == pytest.approx(21.6, abs=0.05)
+    v = np.linspace(0.8 * v_star, 1.2 * v_star, 4001)
+    p = vehicle.level_power_w(v, rho)
+    assert v[np.argmin(p)] == pytest.approx(v_star, abs=0.01)
+    # the power at V*: drag polar with C_L = 2W/(rho V^2 S), D = q S (C_D0 + K C_L^2)
+    w = vehicle.mass_kg * 9.80665
+    q = 0.5 * rho * v_star**2
+    cl = w / (q * vehicle.wing_area_m2)
+    d = q * vehicle.wing_area_m2 * (vehicle.cd0 + vehicle.k_induced * cl**2)
+    assert vehicle.level_power_w(v_star, rho) == pytest.approx(d * v_star, rel=1e-12)
+    # at minimum power the induced drag is three times the parasite drag
+    assert vehicle.k_induced * cl**2 == pytest.approx(3 * vehicle.cd0, rel=1e-9)
+    # K from E_max: max L/D = 1/(2 sqrt(K C_D0))
+    assert 1 / (2 * math.sqrt(vehicle.k_induced * vehicle.cd0)) == pytest.approx(vehicle.e_max)
+
+
+def test_stall_speed_and_cl_at_v_star(vehicle, rho, v_star):
+    assert vehicle.stall_speed_mps(rho) == pytest.approx(19.7, abs=0.05)
+    cl = vehicle.mass_kg * 9.80665 / (0.5 * rho * v_star**2 * vehicle.wing_area_m2)
+    assert cl == pytest.approx(1.25, abs=0.01)
+
+
+@pytest.mark.parametrize("direction", [0.0, 37.0, 90.0, 225.0])
+def test_sinusoidal_jacobian_matches_finite_differences(direction, rng):
+    w = SinusoidalWind(mean_speed_mps=9.5, direction_deg=direction, amplitude_x=0.3, amplitude_y=0.2,
+                       wavenumber_rad_per_m=2e-3)  # fmt: skip
+    x, y, h = rng.uniform(-3000, 3000, (3, 50))
+    j = w.jacobian(x, y, h, 0.0)
+    e = 1e-3
+    for k, (dx, dy, dh) in enumerate([(e, 0, 0), (0, e, 0), (0, 0, e)]):
+        fd = (w.velocity(x + dx, y + dy, h + dh, 0.0) - w.velocity(x - dx, y - dy, h - dh, 0.0)) / (2 * e)
+        np.testing.assert_allclose(j[..., :, k], fd, atol=1e-9)
+    np.testing.assert_array_equal(w.time_derivative(x, y, h, 0.0), 0.0)
+
+
+def test_wind_direction_is_toward():
+    v = ConstantWind(5.0, 90.0).velocity(0.0, 0.0, 0.0, 0.0)
+    np.testing.assert_array_equal(v, [5.0, 0.0, 0.0])  # air moves east, exactly
+    v = SinusoidalWind(mean_speed_mps=9.5, direction_deg=90, wavenumber_rad_per_m=1e-3).velocity(0, 0, 0, 0)
+    np.testing.assert_array_equal(v, [9.5, 0.0, 0.0])
