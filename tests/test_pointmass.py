@@ -65,7 +65,7 @@ def test_newton_consistency(wind, vehicle, rho, rng):
     e_v = np.stack([np.cos(gam) * np.sin(psi), np.cos(gam) * np.cos(psi), np.sin(gam)])
     e_psi = np.stack([np.cos(psi), -np.sin(psi), np.zeros(n)])
     e_gam = np.stack([-np.sin(gam) * np.sin(psi), -np.sin(gam) * np.cos(psi), np.cos(gam)])
-    L, vn, tn, g = plant.norm.length_m, plant.norm.v_n_mps, plant.norm.time_s, plant.norm.g_mps2
+    L, vn, tn = plant.norm.length_m, plant.norm.v_n_mps, plant.norm.time_s
 
     def w_bar(r_bar, tb):
         return wind.velocity(r_bar[0] * L, r_bar[1] * L, r_bar[2] * L, tb * tn).T / vn
