@@ -53,6 +53,8 @@ class PointMassPlant(Plant):
     step_s: RK4 step (s); ``Δt/steps_per_update`` in the paper's evaluation.
     characteristic_speed_mps: V_n of the normalization (default V*); results do not depend on it.
     tracking_gains_per_s: (K_V, K_Ψ, K_γ) in 1/s.
+    backend: ``numpy`` (vectorized reference), ``compiled`` (numba kernel; paper's and constant
+        wind only) or ``auto`` (compiled where it applies and numba is installed).
     """
 
     model = "pointmass"
@@ -68,6 +70,7 @@ class PointMassPlant(Plant):
         characteristic_speed_mps: float | None = None,
         tracking_gains_per_s: tuple[float, float, float] = (0.5, 0.5, 0.5),
         gravity_mps2: float = G0_MPS2,
+        backend: str = "auto",
     ):
         if step_s <= 0:
             raise ValueError("step_s must be positive")
@@ -88,6 +91,7 @@ class PointMassPlant(Plant):
         self._pmax = vehicle.p_max_w / self.norm.power_w
         self._pmin = vehicle.p_min_w / self.norm.power_w
         self._wind_fn = self._make_wind_fn(wind)
+        self._kernel = self._make_kernel(wind, backend)
         self._y = np.zeros((N_STATE, self._n))
         self._t = 0.0
         self._vc = np.zeros(self._n)
@@ -132,6 +136,32 @@ class PointMassPlant(Plant):
             return w[..., 0], w[..., 1], w[..., 2], (j, wt)
 
         return generic
+
+    def _make_kernel(self, wind: WindField, backend: str):
+        """Arguments of the compiled kernel for this wind, or None for the numpy path."""
+        if backend not in ("auto", "numpy", "compiled"):
+            raise ValueError(f"backend must be auto, numpy or compiled, got {backend!r}")
+        if backend == "numpy" or not isinstance(wind, SinusoidalWind | ConstantWind):
+            if backend == "compiled":
+                raise ValueError(
+                    f"the compiled backend supports SinusoidalWind and ConstantWind, not {type(wind).__name__}"
+                )
+            return None
+        try:
+            from harness import _pointmass_kernel as kern
+        except ImportError:
+            if backend == "compiled":
+                raise
+            return None
+        n, vn, L = self._n, self.norm.v_n_mps, self.norm.length_m
+        if isinstance(wind, ConstantWind):
+            m0, ax, ay, om, direction = wind.speed_mps, 0.0, 0.0, 0.0, wind.direction_deg
+        else:
+            m0, ax, ay = wind.mean_speed_mps, wind.amplitude_x, wind.amplitude_y
+            om, direction = np.asarray(wind.wavenumber_rad_per_m) * L, wind.direction_deg
+        sx, sy = sincos_deg(direction)
+        f = kern.full
+        return kern, (f(np.asarray(m0) / vn, n), f(ax, n), f(ay, n), f(om, n), f(sx, n), f(sy, n))
 
     # ------------------------------------------------------------- dynamics
     def _controls_and_rates(self, y: Array, tb: float):
@@ -255,6 +285,17 @@ class PointMassPlant(Plant):
         if steps < 0 or abs(steps * self._step_s - duration_s) > 1e-9 * max(1.0, duration_s):
             raise ValueError(f"duration {duration_s} s is not a whole number of {self._step_s} s steps")
         h = self._h
+        if self._kernel is not None:
+            kern, wind_args = self._kernel
+            n = self._n
+            y = np.ascontiguousarray(self._y)
+            kern.advance_wind_field(
+                y, kern.full(self._vc, n), kern.full(self._psic, n), kern.full(self._gamc, n), *wind_args,
+                self._rho, self._cd0, self._k, self._kv, self._kpsi, self._kgam, self._tan_mu,
+                self._clmax, self._clmin, self._pmin, self._pmax, h, steps,
+            )  # fmt: skip
+            self._y, self._t = y, self._t + steps * h
+            return
         y, t = self._y, self._t
         for _ in range(steps):
             y = self._rk4(y, t, h)

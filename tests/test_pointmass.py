@@ -175,3 +175,29 @@ def test_power_limit_holds(vehicle, rho, v_star):
     # at full power the aircraft settles at its maximum level speed, ~41-42 m/s for these numbers
     v_max = plant.state().airspeed_mps[0]
     assert vehicle.level_power_w(v_max, rho) == pytest.approx(vehicle.p_max_w, rel=1e-3)
+
+
+@pytest.mark.parametrize("wind", [SinusoidalWind(mean_speed_mps=9.5, direction_deg=120.0, amplitude_x=0.5, amplitude_y=0.3,
+                                                 wavenumber_rad_per_m=2e-2), ConstantWind(7.0, 30.0)],
+                         ids=["sinusoidal", "constant"])  # fmt: skip
+def test_compiled_kernel_matches_numpy_reference(vehicle, rho, v_star, wind):
+    """The numba kernel integrates the same equations as the numpy reference, saturations
+    included (hard turns near stall hit C_Lmax and the bank limit; a speed-up hits P_max)."""
+    pytest.importorskip("numba")
+    n = 24
+    heads = np.radians(np.arange(n) * 15.0)
+    out = []
+    for backend in ("numpy", "compiled"):
+        p = _plant(vehicle, rho, wind, n, backend=backend)
+        p.reset(_ic(n, np.linspace(20.0, 35.0, n), heads))
+        for k in range(6):
+            p.command(
+                np.linspace(19.0, 45.0, n)[::-1] if k % 2 else np.full(n, v_star),
+                heads + (k - 2.5),
+                np.zeros(n),
+            )
+            p.advance(5.0)
+        out.append((p._y.copy(), p.thrust_energy_j()))
+    # fastmath reassociation: round-off (1e-16) grows through the saturation switches to ~1e-9
+    np.testing.assert_allclose(out[1][0], out[0][0], rtol=1e-8, atol=1e-7)
+    np.testing.assert_allclose(out[1][1], out[0][1], rtol=1e-8)
