@@ -1,0 +1,97 @@
+"""Speed of the point-mass study: the paper's Fig. RB1 (3 amplitudes x 26 wavenumbers x 4
+strategies x 72 headings x 50 updates x 50 RK4 steps, about 56 million flight-steps).
+
+Compares, in the same run:
+  * baseline: a straightforward numpy version that loops over sweep points (one batch of
+    4 x 72 = 288 flights per point, numpy backend);
+  * harness: every sweep point in one batch (per-flight wind parameters), compiled kernel.
+The compiled kernel's first-call compile (or cache load) time is reported separately.
+
+    python benchmarks/bench_pointmass.py [--baseline-points N]
+
+By default the baseline flies every sweep point; ``--baseline-points N`` flies N of them and
+scales (the rate per flight-step is independent of the point).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from harness.atmosphere import isa_density
+from harness.guidance import STRATEGIES, FirstOrderGuidance, GuidanceSettings
+from harness.loop import LoopSettings, fly_guided
+from harness.plant import InitialConditions
+from harness.pointmass import PointMassPlant
+from harness.vehicle import load_vehicle
+from harness.wind import SinusoidalWind
+
+AMPLITUDES = (0.1, 0.25, 0.5)
+WAVENUMBERS = np.geomspace(3.0e-4, 6.3e-2, 26)
+HEADINGS = np.arange(0.0, 360.0, 5.0)
+UPDATES, STEPS, DT = 50, 50, 10.0
+
+
+def fly(amp, om, backend, vehicle, rho, v_star):
+    n_per = len(STRATEGIES) * len(HEADINGS)
+    amp = np.repeat(np.atleast_1d(amp), n_per)
+    om = np.repeat(np.atleast_1d(om), n_per)
+    n = len(om)
+    strat = np.tile(np.repeat(np.array(STRATEGIES), len(HEADINGS)), n // n_per)
+    heads = np.tile(HEADINGS, n // len(HEADINGS))
+    wind = SinusoidalWind(9.5, 90.0, amp if np.ptp(amp) else float(amp[0]), amp if np.ptp(amp) else float(amp[0]),
+                          om if np.ptp(om) else float(om[0]))  # fmt: skip
+    plant = PointMassPlant(n, wind, vehicle, rho, DT / STEPS, backend=backend)
+    law = FirstOrderGuidance(vehicle, plant.norm, GuidanceSettings(update_interval_s=DT))
+    ic = InitialConditions.broadcast(n, x_east_m=0.0, y_north_m=0.0, altitude_m=0.0, airspeed_mps=v_star,
+                                     heading_rad=np.radians(heads))  # fmt: skip
+    res = fly_guided(plant, wind, law, strat, ic, v_star, vehicle.mass_kg, LoopSettings(DT, UPDATES))
+    return res.mean_power_w
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument(
+        "--baseline-points", type=int, default=None, help="sweep points the baseline flies (default all)"
+    )
+    args = ap.parse_args()
+    vehicle = load_vehicle()
+    rho = isa_density(0.0)
+    v_star = vehicle.endurance_speed_mps(rho)
+    points = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS]
+    flight_steps = len(points) * len(STRATEGIES) * len(HEADINGS) * UPDATES * STEPS
+
+    t0 = time.perf_counter()
+    fly(0.25, 1e-3, "compiled", vehicle, rho, v_star)  # first call: compile or load the cache
+    warm = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    a = np.array([p[0] for p in points])
+    w = np.array([p[1] for p in points])
+    fast = fly(a, w, "compiled", vehicle, rho, v_star)
+    t_fast = time.perf_counter() - t0
+
+    sel = points if args.baseline_points is None else points[:: max(1, len(points) // args.baseline_points)]
+    t0 = time.perf_counter()
+    base = [fly(pa, pw, "numpy", vehicle, rho, v_star) for pa, pw in sel]
+    t_base = (time.perf_counter() - t0) * len(points) / len(sel)
+    # same physics: compare the baseline points with the batched results
+    idx = [points.index(p) for p in sel]
+    n_per = len(STRATEGIES) * len(HEADINGS)
+    diff = max(
+        np.nanmax(np.abs(b - fast[i * n_per : (i + 1) * n_per]) / b) for b, i in zip(base, idx, strict=True)
+    )
+
+    print(f"Fig. RB1 study: {len(points)} sweep points, {flight_steps / 1e6:.1f} M flight-steps")
+    print(f"compile / cache load (first call): {warm:.2f} s")
+    print(
+        f"harness (one batch, compiled):     {t_fast:.2f} s  ({flight_steps / t_fast / 1e6:.2f} M flight-steps/s)"
+    )
+    label = "all points" if len(sel) == len(points) else f"{len(sel)} points, scaled"
+    print(f"baseline (numpy, per sweep point): {t_base:.2f} s  ({label})")
+    print(f"speed-up: {t_base / t_fast:.1f}x   max relative difference of mean powers: {diff:.1e}")
+
+
+if __name__ == "__main__":
+    main()
