@@ -1,0 +1,16 @@
+"""Errors the harness reports to a user as one line (no traceback).
+
+Every module raises a subclass of :class:`HarnessError` for a problem of the *input* (a bad
+experiment file, a missing aircraft file, a run directory that cannot be resumed). The command
+line prints ``harness: error: <message>`` and exits with status 2. Anything else that escapes is a
+bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+
+class HarnessError(Exception):
+    """A problem of the user's input; ``str(error)`` is a single line."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(" ".join(str(message).split()) if "\n" in str(message) else str(message))
