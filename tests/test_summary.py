@@ -1,0 +1,118 @@
+"""summarize(): benefits by hand on a synthetic table, pairwise-complete failures."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from harness.experiment import expand_flights, parse_experiment
+from harness.summary import summarize
+
+
+def synthetic() -> tuple[pd.DataFrame, list[str]]:
+    e = parse_experiment(
+        "name: s\nmodels: [pointmass, jsbsim]\nguidance: {strategies: [reference, airspeed, both]}\n"
+        "evaluation: {initial_headings_deg: [0, 90, 180]}\nsweep: {wind.amplitude: [0.1, 0.5]}\n"
+    )
+    f = expand_flights(e)
+    # power = 100 for the reference, 90 for airspeed, 80 for both; + heading/90 to vary per heading;
+    # jsbsim 10 % higher; sweep point 1 adds 5 W
+    base = f.strategy.map({"reference": 100.0, "airspeed": 90.0, "both": 80.0})
+    p = (base + f.initial_heading_deg / 90.0) * np.where(f.model == "jsbsim", 1.1, 1.0) + 5.0 * f.sweep_point
+    f["mean_power_w"] = p
+    f["energy_corrected_mean_power_w"] = p - 1.0
+    f["shaft_mean_power_w"] = p * 2.0
+    f["status"] = "ok"
+    f["reason"] = ""
+    return f, e.sweep_paths()
+
+
+def test_benefits_by_hand():
+    f, paths = synthetic()
+    s = summarize(f, paths)
+    assert list(s.columns[:11]) == [
+        "model", "variant", "sweep_point", "wind.amplitude", "strategy", "mean_power_w", "benefit_pct",
+        "energy_corrected_mean_power_w", "energy_corrected_benefit_pct", "n_flights", "n_failed",
+    ]  # fmt: skip
+    assert len(s) == 2 * 2 * 3
+    assert list(s.model[:6]) == ["pointmass"] * 6 and list(s.strategy[:3]) == [
+        "reference",
+        "airspeed",
+        "both",
+    ]
+    row = s[(s.model == "pointmass") & (s.sweep_point == 0) & (s.strategy == "airspeed")].iloc[0]
+    p0, p1 = 100.0 + 1.0, 90.0 + 1.0  # mean of heading/90 over 0, 90, 180 is 1
+    assert row.mean_power_w == pytest.approx(p1)
+    assert row.benefit_pct == pytest.approx(100 * (p0 - p1) / p0)
+    assert row.energy_corrected_benefit_pct == pytest.approx(100 * ((p0 - 1) - (p1 - 1)) / (p0 - 1))
+    assert row.shaft_benefit_pct == pytest.approx(row.benefit_pct)
+    assert row["wind.amplitude"] == 0.1 and row.n_flights == 3 and row.n_failed == 0 and row.n_paired == 3
+    row = s[(s.model == "jsbsim") & (s.sweep_point == 1) & (s.strategy == "both")].iloc[0]
+    p0, p3 = 101.0 * 1.1 + 5, 81.0 * 1.1 + 5
+    assert row.benefit_pct == pytest.approx(100 * (p0 - p3) / p0)
+    assert row["wind.amplitude"] == 0.5
+    ref = s[s.strategy == "reference"]
+    assert (ref.benefit_pct == 0).all() and (ref.energy_corrected_benefit_pct == 0).all()
+
+
+def test_pairwise_complete_failures():
+    f, paths = synthetic()
+    sel = (f.model == "pointmass") & (f.sweep_point == 0)
+    # the airspeed flight at 180 fails; the reference flight at 0 fails
+    bad_a = sel & (f.strategy == "airspeed") & (f.initial_heading_deg == 180)
+    bad_r = sel & (f.strategy == "reference") & (f.initial_heading_deg == 0)
+    for bad in (bad_a, bad_r):
+        f.loc[bad, ["mean_power_w", "energy_corrected_mean_power_w", "shaft_mean_power_w"]] = np.nan
+        f.loc[bad, "status"] = "failed"
+        f.loc[bad, "reason"] = "left the altitude band"
+    s = summarize(f, paths)
+    g = s[(s.model == "pointmass") & (s.sweep_point == 0)].set_index("strategy")
+    # means over the ok flights of each group
+    assert g.loc["reference", "mean_power_w"] == pytest.approx(np.mean([101.0, 102.0]))
+    assert g.loc["airspeed", "mean_power_w"] == pytest.approx(np.mean([90.0, 91.0]))
+    assert g.loc["reference", "n_failed"] == 1 and g.loc["airspeed", "n_failed"] == 1
+    assert g.loc["airspeed", "n_flights"] == 3
+    # the benefit only over heading 90, where both are ok
+    assert g.loc["airspeed", "n_paired"] == 1
+    assert g.loc["airspeed", "benefit_pct"] == pytest.approx(100 * (101.0 - 91.0) / 101.0)
+    # 'both' is paired with the reference over headings 90 and 180
+    p0, p3 = np.mean([101.0, 102.0]), np.mean([81.0, 82.0])
+    assert g.loc["both", "n_paired"] == 2
+    assert g.loc["both", "benefit_pct"] == pytest.approx(100 * (p0 - p3) / p0)
+    assert g.loc["reference", "benefit_pct"] == 0.0
+    # other groups untouched
+    other = s[(s.model == "jsbsim") & (s.sweep_point == 0) & (s.strategy == "airspeed")].iloc[0]
+    assert other.n_paired == 3
+
+
+def test_all_failed_gives_nan_not_error():
+    f, paths = synthetic()
+    f.loc[f.strategy == "both", ["mean_power_w", "energy_corrected_mean_power_w"]] = np.nan
+    f.loc[f.strategy == "both", "status"] = "failed"
+    s = summarize(f, paths)
+    both = s[s.strategy == "both"]
+    assert both.benefit_pct.isna().all() and (both.n_failed == 3).all() and (both.n_paired == 0).all()
+
+
+def test_row_order_does_not_matter():
+    f, paths = synthetic()
+    a = summarize(f, paths)
+    b = summarize(f.sample(frac=1.0, random_state=1), paths)
+    pd.testing.assert_frame_equal(a, b)
+
+
+def test_no_sweep_and_without_shaft_column():
+    e = parse_experiment("name: n\nevaluation: {initial_headings_deg: [0, 180]}\n")
+    f = expand_flights(e)
+    f["mean_power_w"] = 100.0 - 5.0 * (f.strategy != "reference")
+    f["energy_corrected_mean_power_w"] = f["mean_power_w"]
+    f["status"] = "ok"
+    f["reason"] = ""
+    s = summarize(f, [])
+    assert "shaft_mean_power_w" not in s.columns
+    assert list(s.strategy) == ["reference", "airspeed", "heading", "both"]
+    assert s.benefit_pct.tolist() == pytest.approx([0.0, 5.0, 5.0, 5.0])
+    assert not math.isnan(s.energy_corrected_benefit_pct.iloc[1])
