@@ -1,0 +1,375 @@
+"""The ``harness`` command line.
+
+    harness validate FILE.yaml
+    harness run FILE.yaml [--out DIR] [--workers N] [--scheduler ADDR] [--resume] [--no-progress]
+
+Exit status: 0 on success; 2 for a problem of the input (a bad experiment file, a run directory
+that cannot be used), reported as one line ``harness: error: <message>`` on stderr without a
+traceback; 130 when interrupted (Ctrl-C). Any other exception is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import os
+import platform
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Sequence
+from datetime import datetime, timezone
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import harness
+from harness.errors import HarnessError
+from harness.experiment import Experiment, expand_flights, load_experiment
+
+EXIT_OK = 0
+EXIT_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+#: Files of a run directory, and what they hold (printed at the end of a run).
+OUTPUTS = {
+    "experiment.yaml": "the experiment, every default filled in (loadable)",
+    "manifest.json": "versions, git commit, host, times, command line",
+    "flights.parquet": "one row per flight: inputs and results",
+    "summary.csv": "mean power and benefit per model/variant/sweep point/strategy",
+}
+
+
+class RunDirError(HarnessError):
+    """The run directory cannot be used (exists without --resume, holds another experiment...)."""
+
+
+# ---------------------------------------------------------------------------------------------
+# parser
+# ---------------------------------------------------------------------------------------------
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {n}")
+    return n
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="harness",
+        description="Validation harness for first-order wind-energy guidance of a UAV: fly the "
+        "experiments of an experiment YAML on the point-mass and JSBSim models.",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {harness.__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    v = sub.add_parser("validate", help="check an experiment file and summarize it", description="Load and "
+                       "validate an experiment file; print what it would fly.")  # fmt: skip
+    v.add_argument("file", metavar="FILE.yaml", help="experiment file")
+    v.set_defaults(func=cmd_validate)
+
+    r = sub.add_parser(
+        "run",
+        help="fly an experiment and write its outputs",
+        description="Validate, fly every flight, and write experiment.yaml, manifest.json, "
+        "flights.parquet, summary.csv and benefit figures into the run directory.",
+    )
+    r.add_argument("file", metavar="FILE.yaml", help="experiment file")
+    r.add_argument(
+        "--out", metavar="DIR", type=Path, help="run directory (default: runs/<name>-<YYYYmmdd-HHMMSS>)"
+    )
+    r.add_argument("--workers", metavar="N", type=_positive_int, help="worker processes (default: runner.workers, "
+                   "null = all cores)")  # fmt: skip
+    r.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler address, e.g. tcp://host:8786 "
+                   "(default: runner.scheduler, null = local)")  # fmt: skip
+    r.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue the run in --out DIR (same experiment): flights already done are kept",
+    )
+    r.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="no progress bar: print a line every ~10%% instead (also the default when stderr is not a terminal)",
+    )
+    r.set_defaults(func=cmd_run)
+    return parser
+
+
+# ---------------------------------------------------------------------------------------------
+# validate
+# ---------------------------------------------------------------------------------------------
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}{'' if n == 1 else 's'}"
+
+
+def describe(exp: Experiment, flights=None) -> str:
+    """One paragraph: name, models, sweep points, flights."""
+    flights = expand_flights(exp) if flights is None else flights
+    models = ", ".join(f"{m} ({v})" for m, v in exp.model_variants())
+    points = exp.sweep_points()
+    sweep = "; ".join(f"{p}: {len(set(map(repr, (pt[p] for pt in points))))} values" for p in exp.sweep)
+    headings = flights.groupby("sweep_point").initial_heading_deg.nunique()
+    if headings.nunique() == 1:
+        head = _plural(int(headings.iloc[0]), "initial heading")
+    else:
+        head = f"{headings.min()} to {headings.max()} initial headings"
+    w = exp.wind
+    wind = (
+        f"sinusoidal wind {w.mean_speed_mps:g} m/s toward {w.direction_deg:g} deg"
+        if w.type == "sinusoidal"
+        else f"constant wind {w.speed_mps:g} m/s toward {w.direction_deg:g} deg"
+    )
+    text = (
+        f"{exp.name}: valid. Models: {models}. "
+        f"{_plural(len(points), 'sweep point')}{f' ({sweep})' if sweep else ''}; "
+        f"{_plural(len(exp.guidance.strategies), 'strategy').replace('strategys', 'strategies')} "
+        f"({', '.join(exp.guidance.strategies)}) x {head}: {_plural(len(flights), 'flight')}. "
+        f"{wind}; {exp.evaluation.updates} updates of {exp.guidance.update_interval_s:g} s "
+        f"(t_f = {exp.final_time_s:g} s)"
+    )
+    if exp.sweep and any(
+        p.startswith(("guidance.update_interval_s", "evaluation.updates")) for p in exp.sweep
+    ):
+        text += " at the unswept values"
+    return text + "."
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    exp = load_experiment(args.file)
+    print(describe(exp))
+    return EXIT_OK
+
+
+# ---------------------------------------------------------------------------------------------
+# run
+# ---------------------------------------------------------------------------------------------
+
+
+def _utc_now() -> datetime:
+    return datetime.now(timezone.utc)
+
+
+def _iso(t: datetime) -> str:
+    return t.isoformat(timespec="seconds").replace("+00:00", "Z")
+
+
+def _version(dist: str) -> str | None:
+    try:
+        return metadata.version(dist)
+    except metadata.PackageNotFoundError:
+        return None
+
+
+def _jsbsim_version() -> str | None:
+    v = _version("jsbsim")
+    if v is not None:
+        return v
+    try:
+        import jsbsim  # noqa: PLC0415
+
+        return str(getattr(jsbsim, "__version__", None))
+    except Exception:  # noqa: BLE001 - any import problem means: not available
+        return None
+
+
+def _git(*args: str) -> str | None:
+    root = Path(harness.__file__).resolve().parents[1]
+    try:
+        out = subprocess.run(
+            ["git", *args], cwd=root, capture_output=True, text=True, timeout=10, check=True
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out
+
+
+def manifest_base(exp: Experiment, file: str, out_dir: Path, argv: Sequence[str]) -> dict[str, Any]:
+    commit = _git("rev-parse", "HEAD")
+    status = _git("status", "--porcelain", "--untracked-files=no") if commit else None
+    return {
+        "experiment": exp.name,
+        "experiment_file": str(Path(file).resolve()),
+        "run_dir": str(out_dir.resolve()),
+        "harness_version": harness.__version__,
+        "versions": {
+            "python": platform.python_version(),
+            "numpy": _version("numpy"),
+            "pandas": _version("pandas"),
+            "pyarrow": _version("pyarrow"),
+            "pydantic": _version("pydantic"),
+            "matplotlib": _version("matplotlib"),
+            "jsbsim": _jsbsim_version(),
+        },
+        "git_commit": commit or None,
+        "git_dirty": None if status is None else bool(status),
+        "hostname": socket.gethostname(),
+        "platform": platform.platform(),
+        "command_line": list(argv),
+    }
+
+
+def _write_json(path: Path, data: dict[str, Any]) -> None:
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2, default=str) + "\n")
+    os.replace(tmp, path)
+
+
+def _check_run_dir(out: Path, exp: Experiment, resume: bool) -> None:
+    """Raise RunDirError unless ``out`` can be used; writes nothing."""
+    if out.exists() and not out.is_dir():
+        raise RunDirError(f"{out}: exists and is not a directory")
+    if not out.exists():
+        return
+    if not resume:
+        if any(out.iterdir()):
+            raise RunDirError(f"{out}: run directory exists; use --resume to continue it, or another --out")
+        return
+    previous = out / "experiment.yaml"
+    if previous.exists():
+        old = load_experiment(previous)
+        if old.model_dump(exclude={"runner"}) != exp.model_dump(exclude={"runner"}):
+            raise RunDirError(
+                f"{out}: --resume: the run directory holds a different experiment ({previous} differs "
+                f"from the file given); use another --out"
+            )
+
+
+def _import_runner():
+    try:
+        return importlib.import_module("harness.runner")
+    except ModuleNotFoundError as e:
+        if e.name == "harness.runner":
+            raise HarnessError("harness.runner is not installed: this build cannot fly experiments") from None
+        raise
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    argv = getattr(args, "argv", sys.argv)
+    exp = load_experiment(args.file)
+    if args.resume and args.out is None:
+        raise RunDirError("--resume needs --out DIR, the run directory to continue")
+    started = _utc_now()
+    out: Path = args.out if args.out is not None else Path("runs") / f"{exp.name}-{started:%Y%m%d-%H%M%S}"
+    _check_run_dir(out, exp, args.resume)
+    flights = expand_flights(exp)
+    runner = _import_runner()
+    workers = args.workers if args.workers is not None else exp.runner.workers
+    scheduler = args.scheduler if args.scheduler is not None else exp.runner.scheduler
+
+    # ---- nothing was written before this point ----
+    out.mkdir(parents=True, exist_ok=True)
+    manifest_path = out / "manifest.json"
+    manifest = manifest_base(exp, args.file, out, argv)
+    if args.resume and manifest_path.exists():
+        try:
+            old = json.loads(manifest_path.read_text())
+            manifest["previous_attempts"] = [
+                *old.get("previous_attempts", []),
+                {k: old.get(k) for k in ("started_utc", "ended_utc", "status", "hostname", "git_commit")},
+            ]
+        except (OSError, ValueError):
+            pass
+    manifest.update(
+        started_utc=_iso(started),
+        ended_utc=None,
+        wall_time_s=None,
+        status="running",
+        resumed=bool(args.resume),
+        workers=workers,
+        scheduler=scheduler,
+        n_sweep_points=len(exp.sweep_points()),
+        n_flights=len(flights),
+    )
+    (out / "experiment.yaml").write_text(exp.to_resolved_yaml())
+    _write_json(manifest_path, manifest)
+
+    from harness.progress import Progress  # noqa: PLC0415
+
+    progress = Progress(bar=False if args.no_progress else None)
+    t0 = time.monotonic()
+
+    def finish(status: str, **extra: Any) -> None:
+        manifest.update(
+            status=status, ended_utc=_iso(_utc_now()), wall_time_s=round(time.monotonic() - t0, 3), **extra
+        )
+        _write_json(manifest_path, manifest)
+
+    try:
+        results = runner.run_flights(
+            exp,
+            flights,
+            out_dir=out,
+            workers=workers,
+            scheduler=scheduler,
+            resume=args.resume,
+            progress=progress,
+        )
+        progress.close()
+        results.to_parquet(out / "flights.parquet", index=False)
+        from harness.summary import summarize  # noqa: PLC0415
+
+        summary = summarize(results, exp.sweep_paths())
+        summary.to_csv(out / "summary.csv", index=False)
+        from harness.figures import plot_benefit  # noqa: PLC0415
+
+        figures = plot_benefit(summary, exp.sweep_paths(), out)
+    except KeyboardInterrupt:
+        progress.close()
+        finish("interrupted")
+        print(
+            f"harness: interrupted: kept {out}/ (experiment.yaml, manifest.json and the flights the runner "
+            f"finished); continue with: harness run {args.file} --out {out} --resume",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
+    except BaseException as e:
+        progress.close()
+        finish("failed", error=f"{type(e).__name__}: {e}")
+        raise
+    n_failed = int((results["status"] != "ok").sum()) if "status" in results else None
+    outputs = [*OUTPUTS, *(p.name for p in figures)]
+    finish("complete", n_failed=n_failed, outputs=outputs)
+
+    print(
+        f"{exp.name}: {_plural(len(results), 'flight')} ({n_failed} failed) in "
+        f"{manifest['wall_time_s']:.1f} s. Outputs in {out}/:"
+    )
+    width = max(len(n) for n in outputs)
+    for name, what in OUTPUTS.items():
+        print(f"  {name:<{width}}  {what}")
+    for p in figures:
+        print(f"  {p.name:<{width}}  figure")
+    return EXIT_OK
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``harness`` console script; returns the exit status."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    args = parser.parse_args(args_list)
+    args.argv = ["harness", *args_list]
+    try:
+        return int(args.func(args))
+    except HarnessError as e:
+        print(f"harness: error: {e}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("harness: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+if __name__ == "__main__":
+    sys.exit(main())
