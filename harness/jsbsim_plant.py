@@ -1,0 +1,725 @@
+"""The high-fidelity plant: a ScanEagle-like JSBSim 6-DOF aircraft flown by its own XML autopilot.
+
+One :class:`jsbsim.FGFDMExec` per flight (a fresh one at every :meth:`JSBSimPlant.reset`);
+:meth:`JSBSimPlant.advance` steps them in turn. The autopilot (airspeed, heading and altitude
+hold, bank and angle-of-attack limits) lives in ``aircraft/scaneagle/Systems/autopilot.xml``;
+Python only writes the three commands. The wind field is sampled at the aircraft every frame,
+inside JSBSim (``Systems/wind.xml``) for the paper's sinusoidal and constant fields, from Python
+through ``WindField.velocity`` for any other field. Thrust and shaft energies are integrated
+every frame inside JSBSim (``Systems/power_*.xml``).
+
+Units: SI at this boundary; JSBSim's ft/lb/slug stay inside. See docs/jsbsim-aircraft.md.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import jsbsim
+import numpy as np
+
+from harness.plant import HISTORY_COLUMNS, Array, InitialConditions, Plant, PlantState
+from harness.vehicle import AIRCRAFT_DIR, Vehicle, load_vehicle
+from harness.wind import ConstantWind, SinusoidalWind, WindField, sincos_deg
+
+FT = 0.3048  # m per ft
+LBS_PER_KG = 2.2046226218487757
+SLUG_FT3_TO_KG_M3 = 515.3788183931961
+WGS84_A = 6378137.0
+WGS84_E2 = 6.69437999014e-3
+OMEGA_EARTH = 7.292115e-5  # rad/s
+
+#: Propulsion variants and their aircraft files (in the aircraft directory).
+VARIANTS: dict[str, str] = {"ideal": "scaneagle-ideal", "propeller": "scaneagle-propeller"}
+#: Trim twins (same aircraft, inflated propeller inertia) for variants JSBSim cannot trim.
+TRIM_TWINS: dict[str, str] = {"propeller": "scaneagle-propeller-trim"}
+
+DEFAULT_AIRCRAFT_DIR = AIRCRAFT_DIR / "scaneagle"
+
+
+class AircraftLoadError(RuntimeError):
+    """An aircraft definition that JSBSim cannot load (one-line message naming the file)."""
+
+
+class VehicleMismatchError(ValueError):
+    """The aircraft XML disagrees with vehicle.yaml on a number the plant cannot write."""
+
+
+# --------------------------------------------------------------------------- loading
+
+
+_VERIFIED: set[str] = set()
+
+_CHILD_CODE = r"""
+import sys, jsbsim
+root, engine, names = sys.argv[1], sys.argv[2], sys.argv[3:]
+for name in names:
+    fdm = jsbsim.FGFDMExec(root)
+    fdm.set_debug_level(0)
+    fdm.set_dt(1.0 / 120.0)
+    try:
+        ok = fdm.load_model_with_paths(name, root, engine, root + '/Systems', False)
+    except Exception as e:
+        print('JSBSIMERR ' + name + ': ' + ' '.join(str(e).split()), flush=True)
+        sys.exit(3)
+    if not ok:
+        print('JSBSIMERR ' + name + ': load_model returned False (missing or invalid file)', flush=True)
+        sys.exit(4)
+    fdm['ic/h-sl-ft'] = 1000.0
+    fdm['ic/vt-fps'] = 70.0
+    fdm['ic/terrain-elevation-ft'] = 0.0
+    fdm.run_ic()
+    for _ in range(12):
+        fdm.run()
+    del fdm
+print('JSBSIMOK', flush=True)
+"""
+
+
+def _fileset_hash(aircraft_dir: Path) -> str:
+    h = hashlib.sha256()
+    for p in sorted(aircraft_dir.rglob("*.xml")):
+        h.update(str(p.relative_to(aircraft_dir)).encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()
+
+
+def verify_aircraft(aircraft_dir: Path, names: list[str], engine_dir: str) -> None:
+    """Load ``names`` once in a child process (per process and file-set hash), so that a JSBSim
+    abort or load failure becomes a one-line :class:`AircraftLoadError` naming the file."""
+    key = _fileset_hash(aircraft_dir) + "|" + ",".join(names)
+    if key in _VERIFIED:
+        return
+    for name in names:
+        if not (aircraft_dir / f"{name}.xml").is_file():
+            raise AircraftLoadError(f"aircraft file not found: {aircraft_dir / (name + '.xml')}")
+    proc = subprocess.run(
+        [sys.executable, "-c", _CHILD_CODE, str(aircraft_dir), engine_dir, *names],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "PYTHONWARNINGS": "ignore"},
+    )
+    out = proc.stdout + "\n" + proc.stderr
+    if proc.returncode != 0 or "JSBSIMOK" not in proc.stdout:
+        msg = next((ln[len("JSBSIMERR ") :] for ln in out.splitlines() if ln.startswith("JSBSIMERR ")), None)
+        if msg is None:
+            # JSBSim aborted (e.g. exit 134): take its last non-empty diagnostic lines.
+            lines = [ln.strip() for ln in out.splitlines() if ln.strip()]
+            interesting = [
+                ln
+                for ln in lines
+                if any(
+                    w in ln.lower()
+                    for w in ("error", "could not", "fail", "unknown", "no property", "not found")
+                )
+            ]
+            msg = " | ".join((interesting or lines)[-2:]) or "no output"
+            msg = f"{','.join(names)} (exit {proc.returncode}): {msg}"
+        raise AircraftLoadError(f"cannot load aircraft in {aircraft_dir}: {msg}"[:600])
+    _VERIFIED.add(key)
+
+
+# --------------------------------------------------------------------------- geometry
+
+
+def tangent_plane(lat0_deg: float) -> tuple[float, float]:
+    """(kx, ky) in m/rad: x = kx (lon - lon0), y = ky (lat - lat0) on the WGS84 ellipsoid at
+    sea level (prime-vertical radius N cos(lat0) and meridional radius M)."""
+    s = math.sin(math.radians(lat0_deg))
+    w = 1.0 - WGS84_E2 * s * s
+    n = WGS84_A / math.sqrt(w)
+    m = WGS84_A * (1.0 - WGS84_E2) / w**1.5
+    return n * math.cos(math.radians(lat0_deg)), m
+
+
+def _body_from_ned(
+    phi: float, theta: float, psi: float, v_ned: tuple[float, float, float]
+) -> tuple[float, float, float]:
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
+    n, e, d = v_ned
+    u = ct * cp * n + ct * sp * e - st * d
+    v = (sf * st * cp - cf * sp) * n + (sf * st * sp + cf * cp) * e + sf * ct * d
+    w = (cf * st * cp + sf * sp) * n + (cf * st * sp - sf * cp) * e + cf * ct * d
+    return u, v, w
+
+
+# --------------------------------------------------------------------------- one flight
+
+#: Every property the plant reads or writes; looked up and checked once per executor.
+_READ = {
+    "t": "simulation/sim-time-sec",
+    "lat": "position/lat-geod-rad",
+    "lon": "position/long-gc-rad",
+    "h": "position/h-sl-meters",
+    "terrain": "position/terrain-elevation-asl-ft",
+    "vt": "velocities/vt-fps",
+    "course": "ap/course-air-deg",
+    "gamma": "ap/gamma-air-rad",
+    "phi": "attitude/phi-rad",
+    "theta": "attitude/theta-rad",
+    "alpha": "aero/alpha-rad",
+    "cl": "aero/cl",
+    "alpha_stall": "aero/alpha-stall-rad",
+    "rho": "atmosphere/rho-slugs_ft3",
+    "throttle": "fcs/throttle-pos-norm[0]",
+    "p_thrust": "propulsion/thrust-power-w",
+    "p_shaft": "propulsion/shaft-power-w",
+    "e_thrust": "propulsion/thrust-energy-j",
+    "e_shaft": "propulsion/shaft-energy-j",
+    "wind_e": "atmosphere/wind-east-fps",
+    "wind_n": "atmosphere/wind-north-fps",
+    "wind_d": "atmosphere/wind-down-fps",
+    "weight": "inertia/weight-lbs",
+    "rpm": "propulsion/engine[0]/propeller-rpm",
+}
+_WRITE = {
+    "v_cmd": "ap/airspeed-cmd-mps",
+    "psi_cmd": "ap/heading-cmd-deg",
+    "h_cmd": "ap/altitude-cmd-m",
+    "engaged": "ap/engaged",
+    "wind_mode": "wind/mode",
+    "ext_e": "wind/ext-east-fps",
+    "ext_n": "wind/ext-north-fps",
+}
+
+
+class _Flight:
+    __slots__ = ("fdm", "r", "w", "failed", "reason", "e0_thrust", "e0_shaft", "cmd")
+
+    def __init__(self, fdm: jsbsim.FGFDMExec) -> None:
+        self.fdm = fdm
+        pm = fdm.get_property_manager()
+        self.r = {}
+        for k, name in {**_READ, **_WRITE}.items():
+            if k == "rpm" and not pm.hasNode(name):
+                continue
+            if not pm.hasNode(name):
+                raise AircraftLoadError(f"aircraft lacks property {name!r} that the plant needs")
+            self.r[k] = pm.get_node(name)
+        self.w = self.r
+        self.failed = False
+        self.reason = ""
+        self.e0_thrust = 0.0
+        self.e0_shaft = 0.0
+        self.cmd = (0.0, 0.0, 0.0)
+
+    def get(self, k: str) -> float:
+        return self.r[k].get_double_value()
+
+
+# --------------------------------------------------------------------------- the plant
+
+
+class JSBSimPlant(Plant):
+    """ScanEagle-like JSBSim aircraft with its XML autopilot; ``n_flights`` executors.
+
+    Parameters
+    ----------
+    n_flights: number of flights (one executor each).
+    wind: the wind field (x east, y north, origin = the tangent-plane origin).
+    vehicle: vehicle numbers (default: aircraft/scaneagle/vehicle.yaml); written into the
+        aircraft's properties at start-up, checked where they cannot be written.
+    variant: ``ideal`` (thrust along the airspeed, P = throttle P_max) or ``propeller``
+        (1400 W electric motor and APC 18x8E propeller).
+    dt_s: integration step (set before the model is loaded).
+    aircraft_dir: directory holding scaneagle-*.xml, Systems/ and Engines/.
+    properties: extra JSBSim property values (existing names only), applied after the
+        vehicle numbers, e.g. ``{"ap/heading-kp": 1.2, "aero/cm-q": -5}``.
+    origin_lat_deg, origin_lon_deg: geodetic position of the tangent-plane origin.
+    terrain_below_m: the terrain is this far below each flight's initial altitude.
+    wind_coupling: ``auto`` (XML for SinusoidalWind/ConstantWind, Python otherwise),
+        ``xml`` or ``python`` (``python`` uses a scalar math fast path for the known fields).
+    health_interval_s: how often :meth:`advance` checks health (and latches failures).
+    """
+
+    model = "jsbsim"
+
+    def __init__(
+        self,
+        n_flights: int,
+        wind: WindField,
+        vehicle: Vehicle | None = None,
+        variant: str = "ideal",
+        dt_s: float = 1.0 / 120.0,
+        aircraft_dir: str | os.PathLike[str] = DEFAULT_AIRCRAFT_DIR,
+        properties: dict[str, float] | None = None,
+        origin_lat_deg: float = 37.0,
+        origin_lon_deg: float = -122.0,
+        terrain_below_m: float = 1000.0,
+        wind_coupling: str = "auto",
+        health_interval_s: float = 0.1,
+    ) -> None:
+        if variant not in VARIANTS:
+            raise ValueError(f"unknown variant {variant!r}; valid variants: {', '.join(VARIANTS)}")
+        if wind_coupling not in ("auto", "xml", "python"):
+            raise ValueError(f"unknown wind_coupling {wind_coupling!r}; valid: auto, xml, python")
+        if n_flights < 1:
+            raise ValueError("n_flights must be >= 1")
+        self._n = int(n_flights)
+        self.wind = wind
+        self.vehicle = vehicle if vehicle is not None else load_vehicle()
+        self.variant = variant
+        self._dt = float(dt_s)
+        self.aircraft_dir = Path(aircraft_dir).resolve()
+        self.properties = dict(properties or {})
+        self.lat0 = math.radians(origin_lat_deg)
+        self.lon0 = math.radians(origin_lon_deg)
+        self.kx, self.ky = tangent_plane(origin_lat_deg)
+        self.terrain_below_m = float(terrain_below_m)
+        known = isinstance(wind, SinusoidalWind | ConstantWind)
+        if wind_coupling == "auto":
+            wind_coupling = "xml" if known else "python"
+        if wind_coupling == "xml" and not known:
+            raise ValueError("wind_coupling='xml' supports SinusoidalWind and ConstantWind only")
+        self.wind_coupling = wind_coupling
+        self._health_steps = max(1, round(health_interval_s / self._dt))
+        self.engine_dir = str(Path(jsbsim.get_default_root_dir()) / "engine")
+        self._names = [VARIANTS[variant]] + ([TRIM_TWINS[variant]] if variant in TRIM_TWINS else [])
+        verify_aircraft(self.aircraft_dir, self._names, self.engine_dir)
+        self._check_static_agreement()
+        self._flights: list[_Flight] = []
+        self._wind_params = self._wind_parameters()
+
+    # ------------------------------------------------------------------ contract basics
+
+    @property
+    def n_flights(self) -> int:
+        return self._n
+
+    @property
+    def step_s(self) -> float:
+        return self._dt
+
+    # ------------------------------------------------------------------ vehicle agreement
+
+    def _check_static_agreement(self) -> None:
+        """What the plant cannot write (wing area, span, motor power) must match vehicle.yaml."""
+        v = self.vehicle
+        metrics = ET.parse(self.aircraft_dir / "Systems" / "metrics.xml").getroot()
+
+        def value_si(el: ET.Element, factors: dict[str, float]) -> float:
+            unit = el.get("unit", "")
+            if unit not in factors:
+                raise VehicleMismatchError(f"metrics.xml: unsupported unit {unit!r} in <{el.tag}>")
+            return float(el.text) * factors[unit]
+
+        s = value_si(metrics.find("wingarea"), {"M2": 1.0, "FT2": FT * FT})
+        b = value_si(metrics.find("wingspan"), {"M": 1.0, "FT": FT})
+        if not math.isclose(s, v.wing_area_m2, rel_tol=1e-6):
+            raise VehicleMismatchError(
+                f"Systems/metrics.xml wing area {s} m^2 != vehicle.yaml wing_area_m2 {v.wing_area_m2}"
+            )
+        if not math.isclose(b, v.wing_span_m, rel_tol=1e-6):
+            raise VehicleMismatchError(
+                f"Systems/metrics.xml wing span {b} m != vehicle.yaml wing_span_m {v.wing_span_m}"
+            )
+        if self.variant == "propeller":
+            eng = ET.parse(self.aircraft_dir / "Engines" / "electric_1400W.xml").getroot().find("power")
+            p = value_si(eng, {"WATTS": 1.0, "HP": 745.6998715822702})
+            if not math.isclose(p, v.p_max_w, rel_tol=1e-6):
+                raise VehicleMismatchError(
+                    f"Engines/electric_1400W.xml power {p} W != vehicle.yaml p_max_w {v.p_max_w}"
+                )
+
+    def _vehicle_properties(self, fdm: jsbsim.FGFDMExec) -> dict[str, float]:
+        v = self.vehicle
+        empty_lbs = fdm["inertia/empty-weight-lbs"]
+        payload = v.mass_kg * LBS_PER_KG - empty_lbs
+        if payload < 0:
+            raise VehicleMismatchError(
+                f"vehicle.yaml mass_kg {v.mass_kg} is below the XML empty weight {empty_lbs / LBS_PER_KG:.3f} kg"
+            )
+        props = {
+            "inertia/pointmass-weight-lbs[0]": payload,
+            "aero/cd0": v.cd0,
+            "aero/k-induced": v.k_induced,
+            "aero/cl-max": v.cl_max,
+            "ap/bank-max-deg": v.bank_max_deg,
+        }
+        if self.variant == "ideal":
+            props["propulsion/p-max-w"] = v.p_max_w
+        return props
+
+    # ------------------------------------------------------------------ executors
+
+    def _new_fdm(self, name: str) -> jsbsim.FGFDMExec:
+        fdm = jsbsim.FGFDMExec(str(self.aircraft_dir))
+        fdm.set_debug_level(0)
+        fdm.set_dt(self._dt)  # before load_model: FCS components keep the dt they were built with
+        ad = str(self.aircraft_dir)
+        if not fdm.load_model_with_paths(name, ad, self.engine_dir, ad + "/Systems", False):
+            raise AircraftLoadError(f"cannot load aircraft {self.aircraft_dir / (name + '.xml')}")
+        pm = fdm.get_property_manager()
+        props = {**self._vehicle_properties(fdm), **self.properties, **self._wind_params}
+        for k, val in props.items():
+            if not pm.hasNode(k):
+                raise ValueError(f"unknown JSBSim property {k!r} (in {name}.xml)")
+            node = pm.get_node(k)
+            node.set_double_value(float(val))
+            if node.get_double_value() != float(val):
+                raise ValueError(f"JSBSim property {k!r} is read-only")
+        fdm.run_ic()
+        w = fdm["inertia/weight-lbs"] / LBS_PER_KG
+        if not math.isclose(w, self.vehicle.mass_kg, rel_tol=1e-9):
+            raise VehicleMismatchError(
+                f"{name}: JSBSim mass {w} kg != vehicle.yaml mass_kg {self.vehicle.mass_kg}"
+            )
+        return fdm
+
+    def _wind_parameters(self) -> dict[str, float]:
+        p = {
+            "wind/lat0-rad": self.lat0,
+            "wind/lon0-rad": self.lon0,
+            "wind/kx-m-per-rad": self.kx,
+            "wind/ky-m-per-rad": self.ky,
+        }
+        w = self.wind
+        if isinstance(w, SinusoidalWind):
+            s, c = sincos_deg(w.direction_deg)
+            p.update(
+                {
+                    "wind/east-mean-fps": w.mean_speed_mps * s / FT,
+                    "wind/north-mean-fps": w.mean_speed_mps * c / FT,
+                    "wind/ax": w.amplitude_x,
+                    "wind/ay": w.amplitude_y,
+                    "wind/omega-rad-per-m": w.wavenumber_rad_per_m,
+                }
+            )
+        elif isinstance(w, ConstantWind):
+            s, c = sincos_deg(w.direction_deg)
+            p.update(
+                {
+                    "wind/east-mean-fps": w.speed_mps * s / FT,
+                    "wind/north-mean-fps": w.speed_mps * c / FT,
+                    "wind/ax": 0.0,
+                    "wind/ay": 0.0,
+                    "wind/omega-rad-per-m": 0.0,
+                }
+            )
+        return p
+
+    def _set_ic(self, fdm: jsbsim.FGFDMExec, x: float, y: float, h: float) -> None:
+        fdm["ic/lat-geod-rad"] = self.lat0 + y / self.ky
+        fdm["ic/long-gc-rad"] = self.lon0 + x / self.kx
+        fdm["ic/h-sl-ft"] = h / FT
+        fdm["ic/terrain-elevation-ft"] = (h - self.terrain_below_m) / FT
+
+    @staticmethod
+    def _run_ic(fdm: jsbsim.FGFDMExec) -> None:
+        # Twice: after a single run_ic of a fresh executor, the first run() drops the airspeed
+        # by 6e-4 (0.013 m/s at 21.6 m/s) with no acceleration (measured, JSBSim 1.3.3); a
+        # second run_ic starts cleanly (airspeed drifts < 1e-6 m/s per step).
+        fdm.run_ic()
+        fdm.run_ic()
+
+    def _trim_still_air(
+        self, name: str, x: float, y: float, h: float, v: float, psi: float
+    ) -> dict[str, float]:
+        """Full trim (level, wings level) in still air; returns the trimmed state and inputs."""
+        fdm = self._new_fdm(name)
+        fdm["wind/mode"] = 0.0
+        self._set_ic(fdm, x, y, h)
+        fdm["ic/vt-fps"] = v / FT
+        fdm["ic/psi-true-rad"] = psi
+        fdm["ic/gamma-deg"] = 0.0
+        fdm["ic/vw-mag-fps"] = 0.0
+        fdm["ap/engaged"] = 0.0
+        self._run_ic(fdm)
+        try:
+            fdm.do_trim(1)
+        except jsbsim.TrimFailureError as e:
+            raise RuntimeError(f"JSBSim trim of {name} failed at V={v} m/s, h={h} m: {e}") from e
+        keys = [
+            "velocities/u-fps",
+            "velocities/v-fps",
+            "velocities/w-fps",
+            "attitude/phi-rad",
+            "attitude/theta-rad",
+            "attitude/psi-rad",
+            "aero/alpha-rad",
+            "fcs/throttle-cmd-norm[0]",
+            "fcs/pitch-trim-cmd-norm",
+            "fcs/roll-trim-cmd-norm",
+            "fcs/yaw-trim-cmd-norm",
+            "fcs/elevator-pos-rad",
+            "propulsion/thrust-power-w",
+            "propulsion/shaft-power-w",
+            "velocities/p-rad_sec",
+            "velocities/q-rad_sec",
+            "velocities/r-rad_sec",
+        ]
+        out = {k: fdm[k] for k in keys}
+        out["rpm"] = fdm["propulsion/engine[0]/propeller-rpm"] if self.variant == "propeller" else 0.0
+        return out
+
+    def _start(self, x: float, y: float, h: float, v: float, psi: float) -> _Flight:
+        twin = TRIM_TWINS.get(self.variant)
+        trim = self._trim_still_air(twin or VARIANTS[self.variant], x, y, h, v, psi)
+        fdm = self._new_fdm(VARIANTS[self.variant])
+        for k in (
+            "fcs/throttle-cmd-norm[0]",
+            "fcs/pitch-trim-cmd-norm",
+            "fcs/roll-trim-cmd-norm",
+            "fcs/yaw-trim-cmd-norm",
+        ):
+            fdm[k] = trim[k]
+        fdm["ap/engaged"] = 0.0
+        wind = self.wind.velocity(x, y, h, 0.0)
+        we, wn, wu = float(wind[0]), float(wind[1]), float(wind[2])
+        phi, theta, psi_b = trim["attitude/phi-rad"], trim["attitude/theta-rad"], trim["attitude/psi-rad"]
+        ub, vb, wb = _body_from_ned(phi, theta, psi_b, (wn / FT, we / FT, -wu / FT))
+
+        def set_ic() -> None:
+            self._set_ic(fdm, x, y, h)
+            fdm["ic/phi-rad"], fdm["ic/theta-rad"], fdm["ic/psi-true-rad"] = phi, theta, psi_b
+            fdm["ic/u-fps"] = trim["velocities/u-fps"] + ub
+            fdm["ic/v-fps"] = trim["velocities/v-fps"] + vb
+            fdm["ic/w-fps"] = trim["velocities/w-fps"] + wb
+            fdm["ic/p-rad_sec"], fdm["ic/q-rad_sec"], fdm["ic/r-rad_sec"] = (
+                trim["velocities/p-rad_sec"],
+                trim["velocities/q-rad_sec"],
+                trim["velocities/r-rad_sec"],
+            )
+            fdm["ic/vw-mag-fps"] = math.hypot(we, wn) / FT
+            fdm["ic/vw-dir-deg"] = math.degrees(math.atan2(we, wn)) % 360.0 if (we or wn) else 0.0
+            fdm["ic/vw-down-fps"] = -wu / FT
+            fdm["wind/mode"] = 1.0 if self.wind_coupling == "xml" else 0.0
+            fdm["wind/ext-east-fps"], fdm["wind/ext-north-fps"] = we / FT, wn / FT
+
+        set_ic()
+        self._run_ic(fdm)
+        if self.variant == "propeller":
+            # Pre-spin the real propeller: ramp the throttle over 1 s (a cold prop at high
+            # throttle diverges), hold 2 s, then restore the initial condition (RPM survives run_ic).
+            thr = trim["fcs/throttle-cmd-norm[0]"]
+            n_ramp = round(1.0 / self._dt)
+            for i in range(round(3.0 / self._dt)):
+                fdm["fcs/throttle-cmd-norm[0]"] = thr * min(1.0, (i + 1) / n_ramp)
+                fdm.run()
+            set_ic()
+            self._run_ic(fdm)
+        f = _Flight(fdm)
+        # The last run_ic ran the FCS disengaged (PID integrators reset, actuators at the trim
+        # inputs). Biases make the engaged autopilot's feed-forward reproduce the trim at t = 0.
+        a = trim["aero/alpha-rad"]
+        fdm["ap/alpha-bias-rad"] = a - fdm["ap/alpha-ff-rad"]
+        de_ff = -(fdm["aero/cm0"] + fdm["aero/cm-alpha"] * a) / fdm["aero/cm-de"]
+        fdm["ap/elevator-bias-rad"] = trim["fcs/elevator-pos-rad"] - de_ff
+        fdm["ap/airspeed-cmd-mps"] = v
+        fdm["ap/heading-cmd-deg"] = math.degrees(psi) % 360.0
+        fdm["ap/altitude-cmd-m"] = h
+        fdm["ap/engaged"] = 1.0
+        f.e0_thrust = f.get("e_thrust")
+        f.e0_shaft = f.get("e_shaft")
+        f.cmd = (v, math.degrees(psi) % 360.0, h)
+        return f
+
+    # ------------------------------------------------------------------ contract
+
+    def reset(self, initial: InitialConditions) -> None:
+        if initial.n != self._n:
+            raise ValueError(f"initial conditions for {initial.n} flights, plant has {self._n}")
+        self.close()
+        self._flights = [
+            self._start(
+                float(initial.x_east_m[i]),
+                float(initial.y_north_m[i]),
+                float(initial.altitude_m[i]),
+                float(initial.airspeed_mps[i]),
+                float(initial.heading_rad[i]),
+            )
+            for i in range(self._n)
+        ]
+
+    def _require(self) -> list[_Flight]:
+        if not self._flights:
+            raise RuntimeError("JSBSimPlant: call reset() first")
+        return self._flights
+
+    def _xy(self, f: _Flight) -> tuple[float, float]:
+        return (f.get("lon") - self.lon0) * self.kx, (f.get("lat") - self.lat0) * self.ky
+
+    def state(self) -> PlantState:
+        fl = self._require()
+        cols = np.empty((8, self._n))
+        for i, f in enumerate(fl):
+            x, y = self._xy(f)
+            cols[:, i] = (
+                f.get("t"),
+                x,
+                y,
+                f.get("h"),
+                f.get("vt") * FT,
+                math.radians(f.get("course")),
+                f.get("gamma"),
+                f.get("phi"),
+            )
+        return PlantState(*cols)
+
+    def command(self, airspeed_mps: Array, heading_rad: Array, altitude_m: Array) -> None:
+        fl = self._require()
+        v = np.broadcast_to(np.asarray(airspeed_mps, float), (self._n,))
+        p = np.broadcast_to(np.asarray(heading_rad, float), (self._n,))
+        h = np.broadcast_to(np.asarray(altitude_m, float), (self._n,))
+        for i, f in enumerate(fl):
+            f.cmd = (float(v[i]), math.degrees(float(p[i])) % 360.0, float(h[i]))
+            f.w["v_cmd"].set_double_value(f.cmd[0])
+            f.w["psi_cmd"].set_double_value(f.cmd[1])
+            f.w["h_cmd"].set_double_value(f.cmd[2])
+
+    def advance(self, duration_s: float) -> None:
+        fl = self._require()
+        n = round(duration_s / self._dt)
+        if n < 0 or abs(n * self._dt - duration_s) > 1e-9 * max(1.0, duration_s):
+            raise ValueError(f"duration {duration_s} s is not a multiple of the step {self._dt} s")
+        chunk = self._health_steps
+        for f in fl:
+            if f.failed:
+                continue
+            run = f.fdm.run
+            left = n
+            while left > 0:
+                m = min(chunk, left)
+                if self.wind_coupling == "xml":
+                    for _ in range(m):
+                        run()
+                else:
+                    self._run_python_wind(f, m)
+                left -= m
+                reason = self._check(f)
+                if reason:
+                    f.failed = True
+                    f.reason = f"t={f.get('t'):.2f} s: {reason}"
+                    break
+
+    def _run_python_wind(self, f: _Flight, m: int) -> None:
+        run = f.fdm.run
+        lat, lon = f.r["lat"].get_double_value, f.r["lon"].get_double_value
+        set_e, set_n = f.w["ext_e"].set_double_value, f.w["ext_n"].set_double_value
+        kx, ky, lat0, lon0 = self.kx, self.ky, self.lat0, self.lon0
+        w = self.wind
+        if isinstance(w, SinusoidalWind | ConstantWind):
+            p = self._wind_params
+            me, mn = p["wind/east-mean-fps"], p["wind/north-mean-fps"]
+            ax, ay, om = p["wind/ax"], p["wind/ay"], p["wind/omega-rad-per-m"]
+            sin = math.sin
+            for _ in range(m):
+                fac = 1.0 + ax * sin(om * kx * (lon() - lon0)) + ay * sin(om * ky * (lat() - lat0))
+                set_e(fac * me)
+                set_n(fac * mn)
+                run()
+        else:
+            t, h = f.r["t"].get_double_value, f.r["h"].get_double_value
+            for _ in range(m):
+                wv = w.velocity(kx * (lon() - lon0), ky * (lat() - lat0), h(), t())
+                set_e(float(wv[0]) / FT)
+                set_n(float(wv[1]) / FT)
+                # vertical wind: JSBSim's wind-down is positive down
+                f.fdm["atmosphere/wind-down-fps"] = -float(wv[2]) / FT
+                run()
+
+    def _check(self, f: _Flight) -> str:
+        h, vt, a, phi, th = f.get("h"), f.get("vt") * FT, f.get("alpha"), f.get("phi"), f.get("theta")
+        if not all(math.isfinite(z) for z in (h, vt, a, phi, th)):
+            return "NaN in the JSBSim state"
+        agl = h - f.get("terrain") * FT
+        if agl < 10.0:
+            return f"ground contact (height above terrain {agl:.1f} m)"
+        a_lim = f.get("alpha_stall") + math.radians(3.0)
+        if a > a_lim:
+            return f"stall (alpha {math.degrees(a):.1f} deg > {math.degrees(a_lim):.1f} deg)"
+        if abs(phi) > math.radians(65.0):
+            return f"loss of control (bank {math.degrees(phi):.0f} deg)"
+        if abs(th) > math.radians(45.0):
+            return f"loss of control (pitch {math.degrees(th):.0f} deg)"
+        rho = f.get("rho") * SLUG_FT3_TO_KG_M3
+        v_s = math.sqrt(
+            2.0
+            * f.get("weight")
+            / LBS_PER_KG
+            * 9.80665
+            / (rho * self.vehicle.wing_area_m2 * self.vehicle.cl_max)
+        )
+        if vt < 0.8 * v_s:
+            return f"airspeed {vt:.1f} m/s below 0.8 x stall speed {v_s:.1f} m/s"
+        return ""
+
+    def thrust_energy_j(self) -> Array:
+        return np.array([f.get("e_thrust") - f.e0_thrust for f in self._require()])
+
+    def shaft_energy_j(self) -> Array:
+        return np.array([f.get("e_shaft") - f.e0_shaft for f in self._require()])
+
+    def health(self) -> tuple[np.ndarray, list[str]]:
+        fl = self._require()
+        ok = np.ones(self._n, bool)
+        reasons = []
+        for i, f in enumerate(fl):
+            if not f.failed:
+                r = self._check(f)
+                if r:
+                    f.failed, f.reason = True, f"t={f.get('t'):.2f} s: {r}"
+            ok[i] = not f.failed
+            reasons.append(f.reason)
+        return ok, reasons
+
+    def record(self) -> dict[str, Array]:
+        fl = self._require()
+        rows = []
+        for f in fl:
+            x, y = self._xy(f)
+            pt, ps = f.get("p_thrust"), f.get("p_shaft")
+            if self.variant == "ideal":
+                eta = 1.0
+            else:
+                eta = pt / ps if ps > 1e-9 else float("nan")
+            rows.append(
+                (
+                    f.get("t"),
+                    x,
+                    y,
+                    f.get("h"),
+                    f.get("vt") * FT,
+                    f.get("course") % 360.0,
+                    math.degrees(f.get("gamma")),
+                    math.degrees(f.get("phi")),
+                    math.degrees(f.get("alpha")),
+                    f.get("cl"),
+                    f.get("throttle"),
+                    pt,
+                    ps,
+                    eta,
+                    f.get("wind_e") * FT,
+                    f.get("wind_n") * FT,
+                    -f.get("wind_d") * FT,
+                    f.cmd[0],
+                    f.cmd[1],
+                    f.cmd[2],
+                )
+            )
+        arr = np.array(rows, float).T
+        return {k: arr[j].copy() for j, k in enumerate(HISTORY_COLUMNS)}
+
+    def close(self) -> None:
+        for f in self._flights:
+            f.fdm = None
+        self._flights = []
+
+    # ------------------------------------------------------------------ diagnostics
+
+    def fdm(self, i: int = 0) -> jsbsim.FGFDMExec:
+        """The executor of flight ``i`` (for tests and diagnostics)."""
+        return self._require()[i].fdm
+
+    def xy(self, i: int = 0) -> tuple[float, float]:
+        """Tangent-plane position (x east, y north) of flight ``i``, m."""
+        return self._xy(self._require()[i])
