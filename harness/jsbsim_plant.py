@@ -435,7 +435,9 @@ class JSBSimPlant(Plant):
         fdm["ap/engaged"] = 0.0
         self._run_ic(fdm)
         try:
-            fdm.do_trim(1)
+            # Longitudinal trim (the aircraft is symmetric; the propeller's torque makes JSBSim's
+            # full trim diverge, and the autopilot's roll integrator absorbs it).
+            fdm.do_trim(0)
         except jsbsim.TrimFailureError as e:
             raise RuntimeError(f"JSBSim trim of {name} failed at V={v} m/s, h={h} m: {e}") from e
         keys = [
@@ -450,6 +452,8 @@ class JSBSimPlant(Plant):
             "fcs/pitch-trim-cmd-norm",
             "fcs/roll-trim-cmd-norm",
             "fcs/yaw-trim-cmd-norm",
+            "fcs/aileron-cmd-norm",
+            "fcs/rudder-cmd-norm",
             "fcs/elevator-pos-rad",
             "propulsion/thrust-power-w",
             "propulsion/shaft-power-w",
@@ -470,6 +474,8 @@ class JSBSimPlant(Plant):
             "fcs/pitch-trim-cmd-norm",
             "fcs/roll-trim-cmd-norm",
             "fcs/yaw-trim-cmd-norm",
+            "fcs/aileron-cmd-norm",
+            "fcs/rudder-cmd-norm",
         ):
             fdm[k] = trim[k]
         fdm["ap/engaged"] = 0.0
@@ -499,18 +505,29 @@ class JSBSimPlant(Plant):
         self._run_ic(fdm)
         if self.variant == "propeller":
             # Pre-spin the real propeller: ramp the throttle over 1 s (a cold prop at high
-            # throttle diverges), hold 2 s, then restore the initial condition (RPM survives run_ic).
+            # throttle diverges), hold 2 s, then restore the initial condition (the RPM
+            # survives run_ic).
             thr = trim["fcs/throttle-cmd-norm[0]"]
             n_ramp = round(1.0 / self._dt)
-            for i in range(round(3.0 / self._dt)):
+            for i in range(3 * n_ramp):
                 fdm["fcs/throttle-cmd-norm[0]"] = thr * min(1.0, (i + 1) / n_ramp)
                 fdm.run()
+            fdm["ap/engaged"] = 0.0
             set_ic()
             self._run_ic(fdm)
         f = _Flight(fdm)
         # The last run_ic ran the FCS disengaged (PID integrators reset, actuators at the trim
         # inputs). Biases make the engaged autopilot's feed-forward reproduce the trim at t = 0.
+        self._engage(fdm, trim, v, psi, h)
+        f.e0_thrust = f.get("e_thrust")
+        f.e0_shaft = f.get("e_shaft")
+        f.cmd = (v, math.degrees(psi) % 360.0, h)
+        return f
+
+    @staticmethod
+    def _engage(fdm: jsbsim.FGFDMExec, trim: dict[str, float], v: float, psi: float, h: float) -> None:
         a = trim["aero/alpha-rad"]
+        fdm["ap/alpha-bias-rad"] = 0.0
         fdm["ap/alpha-bias-rad"] = a - fdm["ap/alpha-ff-rad"]
         de_ff = -(fdm["aero/cm0"] + fdm["aero/cm-alpha"] * a) / fdm["aero/cm-de"]
         fdm["ap/elevator-bias-rad"] = trim["fcs/elevator-pos-rad"] - de_ff
@@ -518,10 +535,6 @@ class JSBSimPlant(Plant):
         fdm["ap/heading-cmd-deg"] = math.degrees(psi) % 360.0
         fdm["ap/altitude-cmd-m"] = h
         fdm["ap/engaged"] = 1.0
-        f.e0_thrust = f.get("e_thrust")
-        f.e0_shaft = f.get("e_shaft")
-        f.cmd = (v, math.degrees(psi) % 360.0, h)
-        return f
 
     # ------------------------------------------------------------------ contract
 

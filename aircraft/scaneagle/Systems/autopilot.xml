@@ -8,8 +8,8 @@
        throttle  = trim throttle + PI(airspeed error)            (anti-windup: hold when saturated)
        bank cmd  = k_psi * wrap180(heading error), clipped to the bank limit
                    min(bank-max, acos(W / (qbar S C_L,lim)) - margin), C_L,lim = cl-lim-frac * C_Lmax
-       aileron   = k_phi (phi_cmd - phi) - k_p p  (+ roll trim)
-       rudder    = k_beta beta + k_r washout(r)   (+ yaw trim)  turn coordination + yaw damper
+       aileron   = k_phi (phi_cmd - phi) + k_i int(phi_cmd - phi) - k_p p  (+ aileron/roll trim: the trimmer drives fcs/aileron-cmd-norm)
+       rudder    = PI(beta) + k_r washout(r)   (+ rudder/yaw trim: the trimmer drives fcs/rudder-cmd-norm)  turn coordination + yaw damper
        gamma cmd = k_h (h_cmd - h), clipped to +-gamma-max
        alpha cmd = alpha_ff + PI(gamma error) + bias, alpha_ff = (W/(qbar S cos phi) - C_L0)/C_Lalpha,
                    clipped to alpha-stall - alpha-margin        (angle-of-attack limiter; PI held)
@@ -22,21 +22,23 @@
   <property value="100"> ap/altitude-cmd-m </property>
 
   <!-- gains and limits -->
-  <property value="0.4"> ap/airspeed-kp </property>   <!-- throttle per m/s -->
+  <property value="0.8"> ap/airspeed-kp </property>   <!-- throttle per m/s -->
   <property value="0.1"> ap/airspeed-ki </property>   <!-- throttle per m -->
   <property value="1.5"> ap/heading-kp </property>    <!-- rad bank per rad heading error -->
   <property value="40"> ap/bank-max-deg </property>   <!-- written from vehicle.yaml -->
   <property value="0.95"> ap/cl-lim-frac </property>  <!-- C_L,lim = frac * C_Lmax -->
   <property value="0.035"> ap/bank-margin-rad </property>
-  <property value="1.0"> ap/roll-kp </property>       <!-- rad aileron per rad bank error -->
-  <property value="0.07"> ap/roll-kd </property>      <!-- rad aileron per rad/s roll rate -->
+  <property value="2.0"> ap/roll-kp </property>       <!-- rad aileron per rad bank error -->
+  <property value="0.14"> ap/roll-kd </property>
+  <property value="2.0"> ap/roll-ki </property>       <!-- rad aileron per rad s of bank error -->      <!-- rad aileron per rad/s roll rate -->
   <property value="-0.5"> ap/beta-k </property>       <!-- rad rudder per rad sideslip -->
+  <property value="0.0"> ap/beta-ki </property>      <!-- rad rudder per rad s of sideslip -->
   <property value="0.2"> ap/yaw-damper-k </property>  <!-- rad rudder per rad/s washed-out r -->
-  <property value="0.03"> ap/altitude-kp </property>  <!-- rad gamma per m -->
+  <property value="0.04"> ap/altitude-kp </property>  <!-- rad gamma per m -->
   <property value="0.15"> ap/gamma-max-rad </property>
-  <property value="1.5"> ap/gamma-kp </property>      <!-- rad alpha per rad gamma error -->
-  <property value="0.5"> ap/gamma-ki </property>
-  <property value="0.035"> ap/alpha-margin-rad </property>
+  <property value="2.5"> ap/gamma-kp </property>      <!-- rad alpha per rad gamma error -->
+  <property value="1.0"> ap/gamma-ki </property>
+  <property value="0.025"> ap/alpha-margin-rad </property>
   <property value="-0.1"> ap/alpha-min-rad </property>
   <property value="1.0"> ap/alpha-kp </property>      <!-- rad elevator per rad alpha error -->
   <property value="0.4"> ap/pitch-rate-kd </property> <!-- rad elevator per rad/s pitch rate -->
@@ -151,14 +153,34 @@
         </max>
       </function>
     </fcs_function>
+    <fcs_function name="ap/bank-error-rad">
+      <function> <difference> <property>ap/bank-cmd-rad</property> <property>attitude/phi-rad</property> </difference> </function>
+    </fcs_function>
+    <fcs_function name="ap/roll-hold">
+      <description>PID trigger: -1 (reset) while disengaged, 1 (hold) while the aileron is saturated.</description>
+      <function>
+        <ifthen> <lt> <property>ap/engaged</property> <value>0.5</value> </lt> <value>-1</value>
+          <gt> <abs> <property>ap/aileron-cmd-rad</property> </abs> <property>ap/aileron-max-rad</property> </gt>
+        </ifthen>
+      </function>
+    </fcs_function>
+    <pid name="ap/roll-i">
+      <description>Integral of the bank error: trims out propeller torque, so the heading error settles to 0.</description>
+      <input>ap/bank-error-rad</input>
+      <kp>0</kp>
+      <ki>ap/roll-ki</ki>
+      <kd>0</kd>
+      <trigger>ap/roll-hold</trigger>
+    </pid>
     <fcs_function name="ap/aileron-cmd-rad">
       <function>
         <sum>
-          <product> <property>fcs/roll-trim-cmd-norm</property> <property>ap/aileron-max-rad</property> </product>
+          <product> <sum> <property>fcs/aileron-cmd-norm</property> <property>fcs/roll-trim-cmd-norm</property> </sum>
+            <property>ap/aileron-max-rad</property> </product>
           <product> <property>ap/engaged</property>
             <difference>
-              <product> <property>ap/roll-kp</property>
-                <difference> <property>ap/bank-cmd-rad</property> <property>attitude/phi-rad</property> </difference> </product>
+              <sum> <product> <property>ap/roll-kp</property> <property>ap/bank-error-rad</property> </product>
+                <property>ap/roll-i</property> </sum>
               <product> <property>ap/roll-kd</property> <property>velocities/p-aero-rad_sec</property> </product>
             </difference>
           </product>
@@ -175,13 +197,30 @@
       <input>velocities/r-aero-rad_sec</input>
       <c1>1.0</c1>
     </washout_filter>
+    <fcs_function name="ap/yaw-hold">
+      <description>PID trigger: -1 (reset) while disengaged, 1 (hold) while the rudder is saturated.</description>
+      <function>
+        <ifthen> <lt> <property>ap/engaged</property> <value>0.5</value> </lt> <value>-1</value>
+          <gt> <abs> <property>ap/rudder-cmd-rad</property> </abs> <property>ap/rudder-max-rad</property> </gt>
+        </ifthen>
+      </function>
+    </fcs_function>
+    <pid name="ap/beta-pi">
+      <description>Turn coordination: sideslip to zero through the rudder (PI).</description>
+      <input>aero/beta-rad</input>
+      <kp>ap/beta-k</kp>
+      <ki>ap/beta-ki</ki>
+      <kd>0</kd>
+      <trigger>ap/yaw-hold</trigger>
+    </pid>
     <fcs_function name="ap/rudder-cmd-rad">
       <function>
         <sum>
-          <product> <property>fcs/yaw-trim-cmd-norm</property> <property>ap/rudder-max-rad</property> </product>
+          <product> <sum> <property>fcs/rudder-cmd-norm</property> <property>fcs/yaw-trim-cmd-norm</property> </sum>
+            <property>ap/rudder-max-rad</property> </product>
           <product> <property>ap/engaged</property>
             <sum>
-              <product> <property>ap/beta-k</property> <property>aero/beta-rad</property> </product>
+              <property>ap/beta-pi</property>
               <product> <property>ap/yaw-damper-k</property> <property>ap/yaw-rate-washout</property> </product>
             </sum>
           </product>

@@ -12,6 +12,7 @@
        cl-de 0 (Aerosonde -0.36): no tail lift, so C_L depends on alpha only and C_Lmax is a
              clean function of alpha.
        cn-da -0.06: adverse aileron yaw, JSBSim sign convention.
+       cy-dr +0.17: sign made consistent with cn-dr        cn-da -0.06: adverse aileron yaw, JSBSim sign convention.lt; 0 and cl-dr        cn-da -0.06: adverse aileron yaw, JSBSim sign convention.gt; 0 (fin force to the right).
      Post-stall: above alpha-stall = (cl-max - cl0)/cl-alpha, C_L falls with slope
      cl-post-stall and a post-stall drag term cd-post-stall*(alpha - alpha-stall) is added
      (zero below the stall, so the polar is exactly C_D0 + K C_L^2 in the flight envelope). -->
@@ -30,7 +31,7 @@
   <property value="-3.6"> aero/cm-q </property>
   <property value="-0.5"> aero/cm-de </property>
   <property value="-0.98"> aero/cy-beta </property>
-  <property value="-0.17"> aero/cy-dr </property>
+  <property value="0.17"> aero/cy-dr </property>
   <property value="-0.12"> aero/cl-beta </property>
   <property value="-0.26"> aero/cl-p </property>
   <property value="0.14"> aero/cl-r </property>
