@@ -193,7 +193,7 @@ _WRITE = {
 
 
 class _Flight:
-    __slots__ = ("fdm", "r", "w", "failed", "reason", "e0_thrust", "e0_shaft", "cmd")
+    __slots__ = ("fdm", "r", "w", "failed", "reason", "e0_thrust", "e0_shaft", "t0", "cmd")
 
     def __init__(self, fdm: jsbsim.FGFDMExec) -> None:
         self.fdm = fdm
@@ -210,6 +210,7 @@ class _Flight:
         self.reason = ""
         self.e0_thrust = 0.0
         self.e0_shaft = 0.0
+        self.t0 = 0.0
         self.cmd = (0.0, 0.0, 0.0)
 
     def get(self, k: str) -> float:
@@ -521,6 +522,7 @@ class JSBSimPlant(Plant):
         self._engage(fdm, trim, v, psi, h)
         f.e0_thrust = f.get("e_thrust")
         f.e0_shaft = f.get("e_shaft")
+        f.t0 = f.get("t")  # run_ic does not rewind the clock after the propeller pre-spin
         f.cmd = (v, math.degrees(psi) % 360.0, h)
         return f
 
@@ -567,7 +569,7 @@ class JSBSimPlant(Plant):
         for i, f in enumerate(fl):
             x, y = self._xy(f)
             cols[:, i] = (
-                f.get("t"),
+                f.get("t") - f.t0,
                 x,
                 y,
                 f.get("h"),
@@ -611,7 +613,7 @@ class JSBSimPlant(Plant):
                 reason = self._check(f)
                 if reason:
                     f.failed = True
-                    f.reason = f"t={f.get('t'):.2f} s: {reason}"
+                    f.reason = f"t={f.get('t') - f.t0:.2f} s: {reason}"
                     break
 
     def _run_python_wind(self, f: _Flight, m: int) -> None:
@@ -633,7 +635,7 @@ class JSBSimPlant(Plant):
         else:
             t, h = f.r["t"].get_double_value, f.r["h"].get_double_value
             for _ in range(m):
-                wv = w.velocity(kx * (lon() - lon0), ky * (lat() - lat0), h(), t())
+                wv = w.velocity(kx * (lon() - lon0), ky * (lat() - lat0), h(), t() - f.t0)
                 set_e(float(wv[0]) / FT)
                 set_n(float(wv[1]) / FT)
                 # vertical wind: JSBSim's wind-down is positive down
@@ -680,7 +682,7 @@ class JSBSimPlant(Plant):
             if not f.failed:
                 r = self._check(f)
                 if r:
-                    f.failed, f.reason = True, f"t={f.get('t'):.2f} s: {r}"
+                    f.failed, f.reason = True, f"t={f.get('t') - f.t0:.2f} s: {r}"
             ok[i] = not f.failed
             reasons.append(f.reason)
         return ok, reasons
@@ -697,7 +699,7 @@ class JSBSimPlant(Plant):
                 eta = pt / ps if ps > 1e-9 else float("nan")
             rows.append(
                 (
-                    f.get("t"),
+                    f.get("t") - f.t0,
                     x,
                     y,
                     f.get("h"),

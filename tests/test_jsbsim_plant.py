@@ -1,0 +1,238 @@
+"""JSBSim plant: trim power, step responses, wind coupling, determinism, errors, vehicle agreement."""
+
+from __future__ import annotations
+
+import math
+import shutil
+
+import numpy as np
+import pytest
+
+from harness.jsbsim_plant import (
+    DEFAULT_AIRCRAFT_DIR,
+    FT,
+    SLUG_FT3_TO_KG_M3,
+    AircraftLoadError,
+    JSBSimPlant,
+    VehicleMismatchError,
+)
+from harness.plant import InitialConditions
+from harness.vehicle import load_vehicle
+from harness.wind import ConstantWind, SinusoidalWind
+
+V_STAR = 21.6
+H0 = 100.0
+
+
+def ic(n=1, v=V_STAR, psi=0.0, x=0.0, y=0.0, h=H0):
+    return InitialConditions.broadcast(
+        n, x_east_m=x, y_north_m=y, altitude_m=h, airspeed_mps=v, heading_rad=psi
+    )
+
+
+def effective_g(fdm) -> float:
+    """Gravity minus the vertical centrifugal acceleration of the Earth's rotation at the
+    aircraft (what lift balances in level flight over the rotating Earth)."""
+    g = fdm["accelerations/gravity-ft_sec2"] * FT
+    lat = fdm["position/lat-gc-rad"]
+    r = fdm["position/radius-to-vehicle-ft"] * FT
+    omega = 7.292115e-5
+    return g - omega**2 * r * math.cos(lat) ** 2
+
+
+@pytest.mark.parametrize("v", [V_STAR, 30.0])
+def test_ideal_trim_power_matches_point_mass(v):
+    veh = load_vehicle()
+    p = JSBSimPlant(1, ConstantWind(0.0), veh)
+    p.reset(ic(v=v))
+    fdm = p.fdm()
+    rho = fdm["atmosphere/rho-slugs_ft3"] * SLUG_FT3_TO_KG_M3
+    tv = p.record()["thrust_power_w"][0]
+    expected = veh.level_power_w(v, rho, effective_g(fdm))
+    assert abs(tv / expected - 1) < 5e-3, (tv, expected)
+    p.close()
+
+
+def test_propeller_trims_and_flies():
+    p = JSBSimPlant(1, SinusoidalWind(), variant="propeller")
+    p.reset(ic())
+    p.advance(20.0)
+    ok, why = p.health()
+    assert ok[0], why
+    r = p.record()
+    assert abs(r["airspeed_mps"][0] - V_STAR) < 0.3
+    assert abs(r["altitude_m"][0] - H0) < 2.0
+    assert 0.5 < r["prop_efficiency"][0] < 0.9
+    assert p.shaft_energy_j()[0] > p.thrust_energy_j()[0] > 0
+
+
+def step_response(kind: str, wind, variant="ideal", t_end=12.0):
+    p = JSBSimPlant(1, wind, variant=variant)
+    p.reset(ic())
+    dv, dpsi = (1.5, 0.0) if kind == "airspeed" else (0.0, 30.0)
+    p.command(np.array([V_STAR + dv]), np.array([math.radians(dpsi)]), np.array([H0]))
+    t, y, h = [], [], []
+    for _ in range(round(t_end / (2 * p.step_s))):
+        p.advance(2 * p.step_s)
+        r = p.record()
+        t.append(r["t_s"][0])
+        h.append(r["altitude_m"][0])
+        y.append(r["airspeed_mps"][0] - V_STAR if dv else (r["heading_deg"][0] + 180.0) % 360.0 - 180.0)
+    ok, why = p.health()
+    assert ok[0], why
+    t, y, h = map(np.asarray, (t, y, h))
+    a = dv or dpsi
+    outside = np.nonzero(np.abs(y - a) > 0.05 * a)[0]
+    settle = t[outside[-1] + 1] if outside.size else 0.0
+    return settle, (y.max() - a) / a, np.abs(h - H0).max()
+
+
+@pytest.mark.parametrize("wind", [ConstantWind(0.0), SinusoidalWind()], ids=["still", "paper-wind"])
+@pytest.mark.parametrize("kind", ["heading", "airspeed"])
+def test_step_response(kind, wind):
+    settle, overshoot, dh = step_response(kind, wind)
+    assert settle < 10.0, settle
+    assert overshoot < 0.10, overshoot
+    assert dh < 2.0, dh
+
+
+def test_deterministic_bitwise():
+    def fly():
+        p = JSBSimPlant(2, SinusoidalWind(), variant="ideal")
+        p.reset(ic(2, psi=np.array([0.3, 2.0])))
+        p.command(np.array([23.0, 20.5]), np.array([1.0, 1.5]), np.array([H0, H0 + 5]))
+        p.advance(5.0)
+        return p.record(), p.thrust_energy_j()
+
+    (r1, e1), (r2, e2) = fly(), fly()
+    assert all(np.array_equal(r1[k], r2[k]) for k in r1)
+    assert np.array_equal(e1, e2)
+
+
+@pytest.mark.parametrize("coupling", ["xml", "python"])
+def test_wind_seen_by_jsbsim_is_the_field_at_the_aircraft(coupling):
+    wind = SinusoidalWind(amplitude_x=0.25, amplitude_y=0.25)
+    # start where the gradient is large (cos(omega x) = 1 near x = 0 and y = 2 pi / omega)
+    p = JSBSimPlant(1, wind, wind_coupling=coupling)
+    p.reset(ic(x=50.0, y=6283.0, psi=math.radians(45.0)))
+    p.command(np.array([V_STAR]), np.array([math.radians(60.0)]), np.array([H0]))
+    fdm = p.fdm()
+    worst_field, worst_air = 0.0, 0.0
+    for _ in range(200):
+        p.advance(p.step_s * 3)
+        x, y = p.xy()
+        w = wind.velocity(x, y, H0, 0.0)
+        seen = np.array([fdm["atmosphere/wind-east-fps"], fdm["atmosphere/wind-north-fps"]]) * FT
+        worst_field = max(worst_field, float(np.abs(seen - w[:2]).max()))
+        ground = np.array(
+            [fdm["velocities/v-east-fps"], fdm["velocities/v-north-fps"], -fdm["velocities/v-down-fps"]]
+        )
+        air = np.linalg.norm(ground * FT - w)
+        worst_air = max(worst_air, abs(air - fdm["velocities/vt-fps"] * FT))
+    # The XML system samples the field at the current position: equal to rounding. From
+    # Python the wind is written before run(), i.e. at the position one step earlier: the
+    # field moves by |grad W| V dt = 9.5*0.25*1e-3*30/120 ~ 6e-4 m/s in a step.
+    tol_field = 1e-9 if coupling == "xml" else 1e-3
+    assert worst_field < tol_field, worst_field
+    # JSBSim's airspeed used the wind of the previous frame (one-frame lag): |dW| per step.
+    assert worst_air < 2e-3, worst_air
+
+
+def test_start_in_wind_exact():
+    p = JSBSimPlant(1, SinusoidalWind())
+    p.reset(ic(psi=math.radians(200.0), x=1000.0, y=-500.0))
+    s = p.state()
+    assert abs(s.airspeed_mps[0] - V_STAR) < 1e-6
+    assert abs(math.remainder(s.heading_rad[0] - math.radians(200.0), 2 * math.pi)) < 1e-4
+    assert abs(p.fdm()["aero/beta-rad"]) < 1e-6
+    assert abs(s.x_east_m[0] - 1000.0) < 1e-6 and abs(s.y_north_m[0] + 500.0) < 1e-6
+
+
+def test_guidance_like_60s_flight_in_paper_wind_is_healthy():
+    rng = np.random.default_rng(1)
+    p = JSBSimPlant(2, SinusoidalWind(), variant="ideal")
+    p.reset(ic(2, psi=np.array([0.0, 1.0])))
+    for _ in range(6):
+        p.command(rng.uniform(21.0, 30.0, 2), rng.uniform(0, 2 * math.pi, 2), np.full(2, H0))
+        p.advance(10.0)
+    ok, why = p.health()
+    assert ok.all(), why
+    assert np.allclose(p.state().t_s, 60.0)
+    assert np.all(np.abs(p.state().altitude_m - H0) < 10.0)
+
+
+def test_unknown_variant_one_line():
+    with pytest.raises(ValueError) as e:
+        JSBSimPlant(1, ConstantWind(0.0), variant="turbofan")
+    msg = str(e.value)
+    assert "\n" not in msg and "ideal" in msg and "propeller" in msg
+
+
+def test_broken_aircraft_file_one_line(tmp_path):
+    d = tmp_path / "scaneagle"
+    shutil.copytree(DEFAULT_AIRCRAFT_DIR, d)
+    f = d / "Systems" / "aerodynamics.xml"
+    f.write_text(f.read_text().replace("</aerodynamics>", "<axis name='LIFT'>"))
+    with pytest.raises(AircraftLoadError) as e:
+        JSBSimPlant(1, ConstantWind(0.0), aircraft_dir=d)
+    assert "\n" not in str(e.value) and "aerodynamics" in str(e.value)
+
+
+def test_misspelt_property_in_function_is_caught(tmp_path):
+    d = tmp_path / "scaneagle"
+    shutil.copytree(DEFAULT_AIRCRAFT_DIR, d)
+    f = d / "Systems" / "aerodynamics.xml"
+    f.write_text(
+        f.read_text().replace("<property>aero/cl-beta</property>", "<property>aero/cl-betta</property>")
+    )
+    with pytest.raises(AircraftLoadError) as e:
+        JSBSimPlant(1, ConstantWind(0.0), aircraft_dir=d)
+    assert "\n" not in str(e.value)
+
+
+def test_vehicle_yaml_agreement(tmp_path):
+    veh = load_vehicle()
+    p = JSBSimPlant(1, ConstantWind(0.0), veh)
+    p.reset(ic())
+    fdm = p.fdm()
+    assert fdm["metrics/Sw-sqft"] * FT**2 == pytest.approx(veh.wing_area_m2, rel=1e-8)
+    assert fdm["metrics/bw-ft"] * FT == pytest.approx(veh.wing_span_m, rel=1e-8)
+    assert fdm["inertia/weight-lbs"] / 2.2046226218487757 == pytest.approx(veh.mass_kg, rel=1e-12)
+    assert fdm["aero/cd0"] == veh.cd0
+    assert fdm["aero/k-induced"] == veh.k_induced
+    assert fdm["aero/cl-max"] == veh.cl_max
+    assert fdm["ap/bank-max-deg"] == veh.bank_max_deg
+    assert fdm["propulsion/p-max-w"] == veh.p_max_w
+    # what the plant cannot write is checked against vehicle.yaml
+    d = tmp_path / "scaneagle"
+    shutil.copytree(DEFAULT_AIRCRAFT_DIR, d)
+    m = d / "Systems" / "metrics.xml"
+    m.write_text(
+        m.read_text().replace(
+            '<wingarea unit="M2"> 0.55 </wingarea>', '<wingarea unit="M2"> 0.60 </wingarea>'
+        )
+    )
+    with pytest.raises(VehicleMismatchError, match="wing area"):
+        JSBSimPlant(1, ConstantWind(0.0), veh, aircraft_dir=d)
+
+
+def test_unknown_property_rejected():
+    p = JSBSimPlant(1, ConstantWind(0.0), properties={"ap/heading-kpp": 1.0})
+    with pytest.raises(ValueError, match="heading-kpp"):
+        p.reset(ic())
+
+
+def test_failure_latched(tmp_path):
+    # Command a far too low airspeed with the alpha limiter disabled: the aircraft stalls.
+    p = JSBSimPlant(
+        1, ConstantWind(0.0), properties={"ap/alpha-margin-rad": -0.5, "ap/bank-margin-rad": -1.0}
+    )
+    p.reset(ic())
+    p.command(np.array([8.0]), np.array([0.0]), np.array([H0 + 50]))
+    p.advance(30.0)
+    ok, why = p.health()
+    assert not ok[0] and why[0].startswith("t=")
+    t_fail, e_fail = p.state().t_s[0], p.thrust_energy_j()[0]
+    p.advance(5.0)
+    assert p.state().t_s[0] == t_fail and p.thrust_energy_j()[0] == e_fail
+    assert p.health()[1][0] == why[0]
