@@ -506,14 +506,21 @@ class JSBSimPlant(Plant):
         self._run_ic(fdm)
         if self.variant == "propeller":
             # Pre-spin the real propeller: ramp the throttle over 1 s (a cold prop at high
-            # throttle diverges), hold 2 s, then restore the initial condition (the RPM
-            # survives run_ic).
+            # throttle diverges), then spin it at the trim throttle in 0.5 s bursts, each from
+            # the initial condition (the RPM survives run_ic; the airframe would otherwise
+            # slow down while the prop spins up), until the RPM is within 0.1 % of the trim.
             thr = trim["fcs/throttle-cmd-norm[0]"]
             n_ramp = round(1.0 / self._dt)
-            for i in range(3 * n_ramp):
-                fdm["fcs/throttle-cmd-norm[0]"] = thr * min(1.0, (i + 1) / n_ramp)
+            for i in range(n_ramp):
+                fdm["fcs/throttle-cmd-norm[0]"] = thr * (i + 1) / n_ramp
                 fdm.run()
-            fdm["ap/engaged"] = 0.0
+            for _ in range(20):
+                set_ic()
+                self._run_ic(fdm)
+                for _ in range(n_ramp // 2):
+                    fdm.run()
+                if abs(fdm["propulsion/engine[0]/propeller-rpm"] / trim["rpm"] - 1.0) < 1e-3:
+                    break
             set_ic()
             self._run_ic(fdm)
         f = _Flight(fdm)

@@ -89,8 +89,9 @@ def step_response(kind: str, wind, variant="ideal", t_end=12.0):
 
 @pytest.mark.parametrize("wind", [ConstantWind(0.0), SinusoidalWind()], ids=["still", "paper-wind"])
 @pytest.mark.parametrize("kind", ["heading", "airspeed"])
-def test_step_response(kind, wind):
-    settle, overshoot, dh = step_response(kind, wind)
+@pytest.mark.parametrize("variant", ["ideal", "propeller"])
+def test_step_response(kind, wind, variant):
+    settle, overshoot, dh = step_response(kind, wind, variant)
     assert settle < 10.0, settle
     assert overshoot < 0.10, overshoot
     assert dh < 2.0, dh
