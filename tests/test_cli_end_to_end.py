@@ -58,3 +58,28 @@ def test_constant_wind_gives_zero_benefit(tmp_path):
     assert proc.returncode == 0, proc.stderr
     summary = pd.read_csv(tmp_path / "cw" / "summary.csv")
     assert summary.benefit_pct.to_numpy() == pytest.approx(0.0, abs=1e-6)
+
+
+def test_both_models_from_one_yaml(tmp_path):
+    """`models: [pointmass, jsbsim]` flies the identical flight set on both fidelities."""
+    f = tmp_path / "both.yaml"
+    f.write_text(
+        "name: both-models\nmodels: [pointmass, jsbsim]\n"
+        "wind: {type: sinusoidal, mean_speed_mps: 9.5, direction_deg: 90, amplitude: 0.25, wavenumber_rad_per_m: 2.0e-3}\n"
+        "jsbsim: {variants: [ideal, propeller]}\n"
+        "evaluation: {updates: 3, initial_headings_deg: {start: 0, stop: 360, step: 180}}\n"
+    )
+    out = tmp_path / "run"
+    proc = harness("run", str(f), "--out", str(out), "--no-progress", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    flights = pd.read_parquet(out / "flights.parquet")
+    assert (flights.status == "ok").all(), flights[flights.status != "ok"].reason.unique()
+    keys = ["strategy", "initial_heading_deg"]
+    sets = {mv: g[keys].to_records(index=False).tolist() for mv, g in flights.groupby(["model", "variant"])}
+    assert set(sets) == {("pointmass", "paper"), ("jsbsim", "ideal"), ("jsbsim", "propeller")}
+    assert len({tuple(v) for v in sets.values()}) == 1  # paired by everything but the model
+    # same physics scale: 6-DOF mean powers within 5 % of the point-mass ones, flight by flight
+    pm = flights[flights.model == "pointmass"].mean_power_w.to_numpy()
+    for variant in ("ideal", "propeller"):
+        js = flights[(flights.model == "jsbsim") & (flights.variant == variant)].mean_power_w.to_numpy()
+        assert np.all(np.abs(js / pm - 1.0) < 0.05)
