@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import time
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -103,13 +104,28 @@ class SerialExecutor(Executor):
 
 
 def _mp_context():
-    """forkserver (fast, safe: workers fork off a clean server that preloaded the harness) where
-    the OS has it, else spawn. Never plain fork: JSBSim and threads do not survive it."""
-    if "forkserver" in mp.get_all_start_methods():
-        ctx = mp.get_context("forkserver")
-        ctx.set_forkserver_preload(["harness.runner"])
-        return ctx
+    """spawn: a fresh interpreter per worker (never fork: JSBSim and threads do not survive it).
+    Not forkserver either: its server and workers outlive a runner killed with SIGKILL."""
     return mp.get_context("spawn")
+
+
+def _exit_with_parent(period_s: float = 0.5) -> None:
+    """Pool initializer: end this worker when the process that started it is gone.
+
+    A run killed with SIGKILL cannot stop its workers; without this they would finish their
+    task and wait for more forever. A spawned worker whose runner dies is re-parented (to init or a subreaper) and notices.
+    """
+    import threading
+
+    parent = os.getppid()
+
+    def watch():
+        while True:
+            time.sleep(period_s)
+            if os.getppid() != parent:
+                os._exit(3)
+
+    threading.Thread(target=watch, name="harness-parent-watch", daemon=True).start()
 
 
 def _terminate(pool: ProcessPoolExecutor) -> None:
@@ -172,7 +188,9 @@ class PoolExecutor(Executor):
                     if i in busy:
                         continue
                     if slots[i] is None:
-                        slots[i] = ProcessPoolExecutor(max_workers=1, mp_context=self._ctx)
+                        slots[i] = ProcessPoolExecutor(
+                            max_workers=1, mp_context=self._ctx, initializer=_exit_with_parent
+                        )
                     task = queue.popleft()
                     running[slots[i].submit(execute, task)] = (i, task)
                 done, _ = wait(list(running), return_when=FIRST_COMPLETED)

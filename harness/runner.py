@@ -617,7 +617,7 @@ def _regroup(tasks: list[Task], stored: list[dict]) -> list[Task]:
     return out
 
 
-class _Terminated(KeyboardInterrupt):
+class RunTerminated(KeyboardInterrupt):
     """SIGTERM during a run: handled like Ctrl-C (finished parts kept, workers stopped)."""
 
 
@@ -628,7 +628,7 @@ def _sigterm_as_interrupt():
         return
 
     def handler(signum, frame):
-        raise _Terminated(f"signal {signum}")
+        raise RunTerminated("SIGTERM")
 
     try:
         old = signal.signal(signal.SIGTERM, handler)

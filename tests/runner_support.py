@@ -13,6 +13,7 @@ import copy
 import itertools
 import os
 import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -124,30 +125,38 @@ def flight_table(base: dict, points: list[dict], models=None, variants=("ideal",
 
 
 # --------------------------------------------------------------------------- misbehaving tasks
-# Which tasks misbehave is chosen by the *flights* they hold (flight ids from the environment,
-# read in the worker), so the same callables serve serial, pool and Dask runs.
+# Which tasks misbehave is written into the experiment dict itself, under a key the runner
+# ignores (``"_test"``): it travels with every task to whatever process runs it (a forkserver
+# child or a Dask worker would not see environment variables set after it started).
 
 
-def _marked(task, var: str) -> bool:
-    ids = {int(i) for i in os.environ.get(var, "").split(",") if i}
+def _marked(task, what: str) -> bool:
+    ids = set((task.experiment.get("_test") or {}).get(what, ()))
     return bool(ids & set(task.flight_ids))
 
 
 def execute_or_exit(task):
-    """``os._exit(1)`` (a dying worker) for tasks holding a flight listed in RUNNER_TEST_EXIT."""
-    if _marked(task, "RUNNER_TEST_EXIT"):
+    """``os._exit(1)`` (a dying worker) for tasks holding a flight of ``_test.exit``; for
+    tasks holding a flight of ``_test.exit_once`` only the first time (a marker file in
+    ``_test.marker_dir`` remembers)."""
+    if _marked(task, "exit"):
         os._exit(1)
+    if _marked(task, "exit_once"):
+        marker = Path(task.experiment["_test"]["marker_dir"]) / f"died-{task.flight_ids[0]}"
+        if not marker.exists():
+            marker.write_text("x")
+            os._exit(1)
     return execute_task(task)
 
 
 def execute_or_raise(task):
-    """Raise for tasks holding a flight listed in RUNNER_TEST_RAISE (a bug in the task code)."""
-    if _marked(task, "RUNNER_TEST_RAISE"):
+    """Raise for tasks holding a flight of ``_test.raise`` (a bug in the task code)."""
+    if _marked(task, "raise"):
         raise RuntimeError("deliberate failure\nsecond line")
     return execute_task(task)
 
 
 def execute_slowly(task):
-    """Each task takes at least RUNNER_TEST_SLEEP seconds (for interrupting a run part way)."""
-    time.sleep(float(os.environ.get("RUNNER_TEST_SLEEP", "0.3")))
+    """Each task takes at least ``_test.sleep_s`` seconds (to interrupt a run part way)."""
+    time.sleep(float((task.experiment.get("_test") or {}).get("sleep_s", 0.3)))
     return execute_task(task)

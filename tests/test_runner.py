@@ -1,0 +1,287 @@
+"""Runner at scale: local pool and Dask match a serial run exactly; parts, resume, failures."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from harness.executors import RunnerError, open_executor
+from harness.runner import (
+    RESULT_COLUMNS,
+    load_updates,
+    plan_tasks,
+    plan_tasks_from,
+    run_flights,
+    run_plan,
+    split_tasks,
+)
+from tests.runner_support import (
+    StandInExperiment,
+    execute_or_exit,
+    execute_or_raise,
+    experiment_dict,
+    flight_table,
+    sweep,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+RC = list(RESULT_COLUMNS)
+
+# 3 sweep points x 4 strategies x 6 headings = 72 flights, 3 updates of 20 RK4 steps
+SMALL = {"evaluation.updates": 3, "evaluation.initial_headings_deg": {"start": 0, "stop": 360, "step": 60}}
+POINTS = sweep(**{"wind.mean_speed_mps": [7.0, 9.5, 11.0]})
+
+
+def small(**changes) -> dict:
+    return experiment_dict(**{**SMALL, **changes})
+
+
+def assert_same(a: pd.DataFrame, b: pd.DataFrame) -> None:
+    pd.testing.assert_frame_equal(a, b, check_exact=True)
+
+
+@pytest.fixture(scope="module")
+def serial():
+    base = small()
+    flights = flight_table(base, POINTS)
+    return base, flights, run_plan(base, POINTS, flights, workers=1)
+
+
+# ------------------------------------------------------------------------------- splitting
+
+
+def test_split_batches_give_bitwise_identical_results(tmp_path):
+    """Sub-batches of a point-mass batch fly exactly as the whole batch (rows and guidance log),
+    for per-flight sweeps of sinusoidal and constant wind."""
+    cases = [
+        (small(), sweep(**{"wind.amplitude": [0.1, 0.25], "guidance.step_fraction": [0.3, 0.5]})),
+        (
+            small(wind={"type": "constant", "speed_mps": 8.0, "direction_deg": 30.0}),
+            sweep(**{"wind.speed_mps": [5.0, 8.0, 12.0]}),
+        ),
+    ]
+    for k, (base, points) in enumerate(cases):
+        flights = flight_table(base, points)
+        tasks = plan_tasks_from(base, points, flights)
+        assert len(tasks) == 1  # one batch: only batchable fields are swept
+        whole = run_plan(base, points, flights, workers=1, out_dir=tmp_path / f"whole{k}")
+        parts = run_plan(base, points, flights, workers=1, out_dir=tmp_path / f"split{k}", max_batch=7)
+        assert parts.attrs["n_tasks"] == -(-len(flights) // 7)
+        assert_same(whole, parts)
+        assert_same(load_updates(tmp_path / f"whole{k}"), load_updates(tmp_path / f"split{k}"))
+        assert (whole["status"] == "ok").all()
+
+
+def test_split_tasks_sizes_and_jsbsim_untouched():
+    base = small()
+    flights = flight_table(base, POINTS, models=["pointmass", "jsbsim"])
+    tasks = plan_tasks_from(base, POINTS, flights)
+    split = split_tasks(tasks, 5)
+    pm = [t for t in split if t.model == "pointmass"]
+    assert len(pm) == 5 and sorted({t.n for t in pm}) in ([14, 15], [15, 14])
+    assert [t for t in split if t.model == "jsbsim"] == [t for t in tasks if t.model == "jsbsim"]
+    ids = [i for t in split for i in t.flight_ids]
+    assert sorted(ids) == sorted(flights["flight_id"]) and len(set(ids)) == len(ids)
+
+
+# ------------------------------------------------------------------------------- executors
+
+
+def test_pool_matches_serial_and_reports_rate(serial):
+    base, flights, ref = serial
+    calls = []
+    got = run_plan(base, POINTS, flights, workers=2, progress=lambda *a: calls.append(a))
+    assert_same(ref, got)
+    assert got.attrs["executor"] == "processes" and got.attrs["n_tasks"] == 2
+    assert got.attrs["wall_s"] > 0 and got.attrs["flights_per_s"] > 0
+    assert calls[0] == (0, len(flights), 0) and calls[-1] == (len(flights), len(flights), 0)
+    assert [c[0] for c in calls] == sorted(c[0] for c in calls)
+
+
+def test_run_flights_takes_an_experiment_object(serial):
+    base, flights, ref = serial
+    exp = StandInExperiment(base, POINTS)
+    assert [t.flight_ids for t in plan_tasks(exp, flights)] == [
+        t.flight_ids for t in plan_tasks_from(base, POINTS, flights)
+    ]
+    assert_same(ref, run_flights(exp, flights, workers=1))
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    distributed = pytest.importorskip("distributed")
+    import dask
+
+    # a worker that dies fails its task at once (the runner retries it once itself)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        cl = distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        )
+    yield cl
+    cl.close()
+
+
+def test_dask_local_cluster_matches_serial(serial, cluster):
+    base, flights, ref = serial
+    got = run_plan(base, POINTS, flights, scheduler=cluster.scheduler_address)
+    assert got.attrs["executor"] == "dask" and got.attrs["parallelism"] == 2
+    assert_same(ref, got)
+
+
+def test_dask_task_failures_are_recorded(serial, cluster, tmp_path):
+    base0, flights, ref = serial
+    base = {**base0, "_test": {"raise": [0], "exit": [71], "marker_dir": str(tmp_path)}}
+    got = run_plan(base, POINTS, flights, scheduler=cluster.scheduler_address, execute=execute_or_raise)
+    bad = got["flight_id"] < 36  # the first of two tasks holds flight 0
+    assert (got.loc[bad, "reason"] == "RuntimeError: deliberate failure").all()
+    assert_same(ref[~bad].reset_index(drop=True), got[~bad].reset_index(drop=True))
+    got = run_plan(base, POINTS, flights, scheduler=cluster.scheduler_address, execute=execute_or_exit)
+    dead = got["flight_id"] >= 36
+    assert got.loc[dead, "reason"].str.startswith("worker died: ").all()
+    assert_same(ref[~dead].reset_index(drop=True), got[~dead].reset_index(drop=True))
+
+
+def test_missing_dask_is_one_line_error(monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    with pytest.raises(RunnerError, match=r"the Dask runner needs `pip install '\.\[dask\]'`"):
+        open_executor(scheduler="tcp://127.0.0.1:8786")
+
+
+# ------------------------------------------------------------------------------- failures
+
+
+def test_task_that_cannot_start_fails_only_its_flights(serial):
+    base, flights, ref = serial
+    odd = flights.copy()
+    odd.loc[odd["sweep_point"] == 1, "model"] = "nonexistent"
+    got = run_plan(base, POINTS, odd, workers=2)
+    bad = got["model"] == "nonexistent"
+    assert bad.sum() == 24
+    assert (got.loc[bad, "status"] == "failed").all()
+    assert (got.loc[bad, "reason"] == "ValueError: unknown model 'nonexistent'").all()
+    cols = ["flight_id", *RESULT_COLUMNS]
+    assert_same(ref.loc[~bad, cols].reset_index(drop=True), got.loc[~bad, cols].reset_index(drop=True))
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_task_that_raises_is_recorded_and_retried_by_resume(serial, tmp_path, workers):
+    base0, flights, ref = serial
+    base = {**base0, "_test": {"raise": [5]}}
+    got = run_plan(
+        base, POINTS, flights, workers=workers, out_dir=tmp_path, execute=execute_or_raise, max_batch=12
+    )
+    bad = got["flight_id"] < 12
+    assert (got.loc[bad, "status"] == "failed").all()
+    assert (got.loc[bad, "reason"] == "RuntimeError: deliberate failure").all()
+    assert (got.loc[~bad, "status"] == "ok").all()
+    assert not (tmp_path / "parts" / "part-00000000.parquet").exists()  # not a result: not saved
+    again = run_plan(base, POINTS, flights, workers=1, out_dir=tmp_path, resume=True)
+    assert again.attrs["flights_flown"] == 12 and again.attrs["flights_resumed"] == 60
+    assert_same(ref[RC], again[RC])
+
+
+def test_worker_that_dies_takes_only_its_task(serial, tmp_path):
+    base0, flights, ref = serial
+    base = {**base0, "_test": {"exit": [30], "exit_once": [50], "marker_dir": str(tmp_path)}}
+    got = run_plan(
+        base, POINTS, flights, workers=2, out_dir=tmp_path / "run", execute=execute_or_exit, max_batch=12
+    )
+    dead = (got["flight_id"] >= 24) & (got["flight_id"] < 36)
+    assert (got.loc[dead, "reason"] == "worker died: exit code 1 (tried 2 times)").all()
+    assert (got.loc[~dead, "status"] == "ok").all()  # incl. the task whose worker died only once
+    assert (tmp_path / "died-48").exists()
+    assert_same(ref.loc[~dead, RC], got.loc[~dead, RC])
+    again = run_plan(base, POINTS, flights, workers=2, out_dir=tmp_path / "run", resume=True)
+    assert_same(ref, again)
+
+
+# ------------------------------------------------------------------------------- parts, resume
+
+
+def test_out_dir_layout_and_plan(serial, tmp_path):
+    base0, flights, ref = serial
+    base = {**base0, "history": {"enabled": True, "rate_hz": 0.5}}
+    got = run_plan(base, POINTS, flights, workers=1, out_dir=tmp_path, max_batch=30)
+    assert_same(ref[RC], got[RC])
+    plan = json.loads((tmp_path / "plan.json").read_text())
+    assert plan["experiment"] == base and plan["n_flights"] == 72
+    assert [t["flight_ids"][0] for t in plan["tasks"]] == [0, 24, 48]
+    for kind in ("parts", "updates", "history"):
+        names = sorted(p.name for p in (tmp_path / kind).iterdir())
+        assert names == ["part-00000000.parquet", "part-00000024.parquet", "part-00000048.parquet"]
+    upd = load_updates(tmp_path)
+    assert len(upd) == 72 * 3 and list(upd["flight_id"][:3]) == [0, 0, 0]
+    with pytest.raises(RunnerError, match="already holds a run"):
+        run_plan(base, POINTS, flights, workers=1, out_dir=tmp_path)
+
+
+def test_resume_refuses_an_edited_experiment(serial, tmp_path):
+    base, flights, _ = serial
+    run_plan(base, POINTS, flights, workers=1, out_dir=tmp_path)
+    edited = small(**{"wind.amplitude": 0.3, "guidance.dead_band": 1e-3})
+    with pytest.raises(RunnerError) as err:
+        run_plan(edited, POINTS, flights, workers=1, out_dir=tmp_path, resume=True)
+    msg = str(err.value)
+    assert "\n" not in msg and "guidance.dead_band, wind.amplitude" in msg and "flight set" not in msg
+    fewer = small(**{"evaluation.initial_headings_deg": {"start": 0, "stop": 360, "step": 90}})
+    with pytest.raises(RunnerError, match=r"initial_headings_deg\.step.*flight set changed \(72 stored"):
+        run_plan(fewer, POINTS, flight_table(fewer, POINTS), workers=1, out_dir=tmp_path, resume=True)
+    # unchanged: nothing left to fly
+    again = run_plan(base, POINTS, flights, workers=1, out_dir=tmp_path, resume=True)
+    assert again.attrs["flights_flown"] == 0 and again.attrs["flights_resumed"] == 72
+
+
+SCRIPT = """
+import sys
+from pathlib import Path
+sys.path.insert(0, {root!r})
+from harness.runner import run_plan
+from tests.runner_support import execute_slowly, experiment_dict, flight_table, sweep
+
+if __name__ == "__main__":
+    base = experiment_dict(**{small!r})
+    base["_test"] = {{"sleep_s": 0.25}}
+    points = sweep(**{{"wind.mean_speed_mps": {speeds!r}}})
+    flights = flight_table(base, points)
+    run_plan(base, points, flights, workers=2, out_dir=Path({out!r}), execute=execute_slowly, max_batch=4)
+"""
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT, signal.SIGTERM])
+def test_interrupted_run_keeps_parts_and_resumes_identically(serial, tmp_path, sig):
+    base0, flights, ref = serial
+    out = tmp_path / "run"
+    script = tmp_path / "run.py"
+    script.write_text(
+        textwrap.dedent(SCRIPT).format(root=str(ROOT), small=SMALL, speeds=[7.0, 9.5, 11.0], out=str(out))
+    )
+    proc = subprocess.Popen([sys.executable, str(script)], stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and len(list((out / "parts").glob("part-*.parquet"))) < 3:
+            time.sleep(0.05)
+        proc.send_signal(sig)
+        t0 = time.monotonic()
+        _, err = proc.communicate(timeout=20)
+        stopped_s = time.monotonic() - t0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    finished = len(list((out / "parts").glob("part-*.parquet")))
+    assert 3 <= finished < 18, (finished, err)  # 72 flights in tasks of 4
+    if sig != signal.SIGKILL:
+        last = err.strip().splitlines()[-1]
+        assert "KeyboardInterrupt" in last or "RunTerminated: SIGTERM" in last, err
+        assert stopped_s < 5  # cancelled, not run to the end
+    base = {**base0, "_test": {"sleep_s": 0.25}}
+    got = run_plan(base, POINTS, flights, workers=1, out_dir=out, resume=True)
+    assert got.attrs["flights_resumed"] >= 3 * 4 and got.attrs["flights_flown"] > 0
+    assert_same(ref, got)
