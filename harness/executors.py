@@ -109,14 +109,17 @@ def _mp_context():
     return mp.get_context("spawn")
 
 
-def _exit_with_parent(period_s: float = 0.5) -> None:
-    """Pool initializer: end this worker when the process that started it is gone.
+def _worker_init(period_s: float = 0.5) -> None:
+    """Pool initializer: ignore Ctrl-C (the runner handles it and stops its workers), and end
+    this worker when the process that started it is gone.
 
     A run killed with SIGKILL cannot stop its workers; without this they would finish their
     task and wait for more forever. A spawned worker whose runner dies is re-parented (to init or a subreaper) and notices.
     """
+    import signal
     import threading
 
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     parent = os.getppid()
 
     def watch():
@@ -189,7 +192,7 @@ class PoolExecutor(Executor):
                         continue
                     if slots[i] is None:
                         slots[i] = ProcessPoolExecutor(
-                            max_workers=1, mp_context=self._ctx, initializer=_exit_with_parent
+                            max_workers=1, mp_context=self._ctx, initializer=_worker_init
                         )
                     task = queue.popleft()
                     running[slots[i].submit(execute, task)] = (i, task)
@@ -250,7 +253,7 @@ class DaskExecutor(Executor):
                     n_workers=workers or available_cpus(),
                     threads_per_worker=1,
                     processes=True,
-                    dashboard_address=None,
+                    dashboard_address=":0",
                 )
                 self.client = distributed.Client(self._cluster)
             else:

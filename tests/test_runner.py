@@ -123,7 +123,7 @@ def cluster():
     # a worker that dies fails its task at once (the runner retries it once itself)
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
         cl = distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
         )
     yield cl
     cl.close()
@@ -132,6 +132,14 @@ def cluster():
 def test_dask_local_cluster_matches_serial(serial, cluster):
     base, flights, ref = serial
     got = run_plan(base, POINTS, flights, scheduler=cluster.scheduler_address)
+    assert got.attrs["executor"] == "dask" and got.attrs["parallelism"] == 2
+    assert_same(ref, got)
+
+
+def test_scheduler_local_cluster_starts_its_own(serial):
+    pytest.importorskip("distributed")
+    base, flights, ref = serial
+    got = run_plan(base, POINTS, flights, scheduler="local-cluster", workers=2)
     assert got.attrs["executor"] == "dask" and got.attrs["parallelism"] == 2
     assert_same(ref, got)
 
