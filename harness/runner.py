@@ -293,7 +293,7 @@ def execute_task(task: Task) -> TaskResult:
     """Fly one task; never raises for a flight's failure (it becomes a failed row)."""
     resolved = [_resolve(task.experiment, p) for p in task.points]
     r0 = resolved[0]
-    vehicle = load_vehicle(r0.get("vehicle", {}).get("file") if isinstance(r0.get("vehicle"), dict) else None)
+    vehicle = load_vehicle()  # aircraft/scaneagle/vehicle.yaml, shared with the JSBSim aircraft
     rho = isa_density(r0["atmosphere"]["altitude_m"])
     g = r0["pointmass"]["gravity_mps2"]
     norm = Normalization.for_vehicle(vehicle, rho, r0["pointmass"]["characteristic_speed_mps"], g)
