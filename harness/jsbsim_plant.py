@@ -43,6 +43,17 @@ TRIM_TWINS: dict[str, str] = {"propeller": "scaneagle-propeller-trim"}
 DEFAULT_AIRCRAFT_DIR = AIRCRAFT_DIR / "scaneagle"
 
 
+#: Controls the still-air trim sets and the flown aircraft starts from.
+TRIM_CONTROLS: tuple[str, ...] = (
+    "fcs/throttle-cmd-norm[0]",
+    "fcs/pitch-trim-cmd-norm",
+    "fcs/roll-trim-cmd-norm",
+    "fcs/yaw-trim-cmd-norm",
+    "fcs/aileron-cmd-norm",
+    "fcs/rudder-cmd-norm",
+)
+
+
 class AircraftLoadError(RuntimeError):
     """An aircraft definition that JSBSim cannot load (one-line message naming the file)."""
 
@@ -449,12 +460,7 @@ class JSBSimPlant(Plant):
             "attitude/theta-rad",
             "attitude/psi-rad",
             "aero/alpha-rad",
-            "fcs/throttle-cmd-norm[0]",
-            "fcs/pitch-trim-cmd-norm",
-            "fcs/roll-trim-cmd-norm",
-            "fcs/yaw-trim-cmd-norm",
-            "fcs/aileron-cmd-norm",
-            "fcs/rudder-cmd-norm",
+            *TRIM_CONTROLS,
             "fcs/elevator-pos-rad",
             "propulsion/thrust-power-w",
             "propulsion/shaft-power-w",
@@ -470,14 +476,7 @@ class JSBSimPlant(Plant):
         twin = TRIM_TWINS.get(self.variant)
         trim = self._trim_still_air(twin or VARIANTS[self.variant], x, y, h, v, psi)
         fdm = self._new_fdm(VARIANTS[self.variant])
-        for k in (
-            "fcs/throttle-cmd-norm[0]",
-            "fcs/pitch-trim-cmd-norm",
-            "fcs/roll-trim-cmd-norm",
-            "fcs/yaw-trim-cmd-norm",
-            "fcs/aileron-cmd-norm",
-            "fcs/rudder-cmd-norm",
-        ):
+        for k in TRIM_CONTROLS:
             fdm[k] = trim[k]
         fdm["ap/engaged"] = 0.0
         wind = self.wind.velocity(x, y, h, 0.0)
