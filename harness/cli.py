@@ -1,7 +1,8 @@
 """The ``harness`` command line.
 
     harness validate FILE.yaml
-    harness run FILE.yaml [--out DIR] [--workers N] [--scheduler ADDR] [--resume] [--no-progress]
+    harness run FILE.yaml [--out DIR] [--workers N] [--scheduler ADDR] [--resume] [--no-progress] [--no-report]
+    harness report RUN_DIR [--flight ID] [--refly] [--no-attribution] [--workers N]
 
 Exit status: 0 on success; 2 for a problem of the input (a bad experiment file, a run directory
 that cannot be used), reported as one line ``harness: error: <message>`` on stderr without a
@@ -99,7 +100,28 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="no progress bar: print a line every ~10%% instead (also the default when stderr is not a terminal)",
     )
+    r.add_argument(
+        "--no-report",
+        action="store_true",
+        help="do not build the fidelity-gap report (report.html) at the end of the run",
+    )
     r.set_defaults(func=cmd_run)
+
+    rep = sub.add_parser(
+        "report",
+        help="write the fidelity-gap report of a run directory",
+        description="Write report.html (self-contained), report.md and report/ (figures, tables, "
+        "paired_flights.csv) for a run directory: point-mass against 6-DOF, side by side, with the "
+        "gap attribution (point-mass re-flown with one 6-DOF trait at a time, in attribution/).",
+    )
+    rep.add_argument("run_dir", metavar="RUN_DIR", type=Path, help="run directory written by harness run")
+    rep.add_argument("--flight", metavar="ID", type=int, help="flight id whose time histories to plot "
+                     "(default: the pair with the worst |mean-power gap|)")  # fmt: skip
+    rep.add_argument("--refly", action="store_true", help="fly the attribution again even if saved")
+    rep.add_argument("--no-attribution", action="store_true", help="skip the gap attribution")
+    rep.add_argument("--workers", metavar="N", type=_positive_int, default=1,
+                     help="worker processes for the attribution flights (default 1)")  # fmt: skip
+    rep.set_defaults(func=cmd_report)
     return parser
 
 
@@ -349,6 +371,52 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"  {name:<{width}}  {what}")
     for p in figures:
         print(f"  {p.name:<{width}}  figure")
+    if not getattr(args, "no_report", False):
+        return _report_after_run(out, workers)
+    return EXIT_OK
+
+
+def _report_after_run(out: Path, workers) -> int:
+    """Build the report of a finished run; a failure is a warning (the run's files are written)."""
+    try:
+        from harness.report import build_report  # noqa: PLC0415
+
+        rep = build_report(
+            out, workers=1 if workers is None else workers, log=lambda m: print(m, file=sys.stderr)
+        )
+    except KeyboardInterrupt:
+        print(
+            f"harness: report interrupted; the run's results are in {out}/ (harness report {out})",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
+    except Exception as e:  # noqa: BLE001 - the run's results must survive any report problem
+        msg = str(e).splitlines()[0] if str(e) else ""
+        print(f"harness: warning: the report failed ({type(e).__name__}: {msg}); the run's results are in "
+              f"{out}/; retry with: harness report {out}", file=sys.stderr)  # fmt: skip
+        return EXIT_OK
+    print(f"Fidelity-gap report: {rep.html} (also {rep.md.name}, {rep.html.parent.name}/report/)")
+    return EXIT_OK
+
+
+# ---------------------------------------------------------------------------------------------
+# report
+# ---------------------------------------------------------------------------------------------
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from harness.report import build_report  # noqa: PLC0415
+
+    rep = build_report(
+        args.run_dir,
+        flight=args.flight,
+        refly=args.refly,
+        attribution=not args.no_attribution,
+        workers=args.workers,
+        log=lambda m: print(m, file=sys.stderr),
+    )
+    print(f"Fidelity-gap report of {args.run_dir}: {rep.html}")
+    print(f"  {rep.md}  (markdown; figures and tables in {rep.html.parent / 'report'}/)")
     return EXIT_OK
 
 

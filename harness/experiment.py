@@ -366,6 +366,44 @@ class TrackingGains(_Section):
     flight_path: float = Field(0.5, gt=0.0, description="Flight-path (altitude hold) tracking gain K_γ, 1/s.")
 
 
+class PropellerEfficiencyTable(_Section):
+    """η(V) as a table: airspeeds (m/s, increasing) and efficiencies in (0, 1]."""
+
+    airspeed_mps: list[float] = Field(min_length=1, description="True airspeeds, m/s (strictly increasing).")
+    efficiency: list[float] = Field(
+        min_length=1, description="Propeller efficiency η = T·V / shaft power (1)."
+    )
+
+    @model_validator(mode="after")
+    def _table(self) -> PropellerEfficiencyTable:
+        v, e = self.airspeed_mps, self.efficiency
+        if len(v) != len(e):
+            raise _field_error("efficiency", f"expected {len(v)} values (one per airspeed)", e)
+        if any(b <= a for a, b in zip(v, v[1:], strict=False)) or v[0] <= 0:
+            raise _field_error("airspeed_mps", "expected positive, strictly increasing airspeeds", v)
+        if any(not 0.0 < x <= 1.0 for x in e):
+            raise _field_error("efficiency", "expected values in (0, 1]", e)
+        return self
+
+
+def _efficiency_kind(value: Any) -> str | None:
+    if isinstance(value, str):
+        return "none"
+    if isinstance(value, PropellerEfficiencyTable | dict):
+        return "table"
+    return None
+
+
+EfficiencySpec = Annotated[
+    Annotated[Literal["none"], Tag("none")] | Annotated[PropellerEfficiencyTable, Tag("table")],
+    Discriminator(
+        _efficiency_kind,
+        custom_error_type="efficiency_spec",
+        custom_error_message="expected none or {airspeed_mps: [...], efficiency: [...]}",
+    ),
+]
+
+
 class PointMassConfig(_Section):
     characteristic_speed_mps: float | None = Field(
         None,
@@ -377,6 +415,41 @@ class PointMassConfig(_Section):
         default_factory=TrackingGains, description="First-order tracking gains of the point-mass model, 1/s."
     )
     gravity_mps2: float = Field(G0_MPS2, gt=0.0, description="Gravitational acceleration g, m/s².")
+    bank_limit: Literal["fixed", "autopilot_schedule"] = Field(
+        "fixed",
+        description="Bank limit of the point-mass model: fixed (the paper's μ_max with C_L ≤ C_Lmax) or "
+        "autopilot_schedule (the JSBSim autopilot's min(μ_max, acos(W/(q̄ S C_L,lim)) − margin), "
+        "C_L,lim = cl_lim_frac · C_Lmax; a 6-DOF trait, see docs/fidelity-gap.md).",
+    )
+    cl_lim_frac: float | None = Field(
+        None,
+        gt=0.0,
+        le=1.0,
+        description="C_L,lim / C_Lmax of the autopilot_schedule bank limit (1); null = ap/cl-lim-frac "
+        "of the aircraft XML (with jsbsim.properties applied).",
+    )
+    bank_margin_deg: float | None = Field(
+        None,
+        ge=0.0,
+        lt=90.0,
+        description="Margin subtracted from the stall-protected bank of autopilot_schedule, deg; null = "
+        "ap/bank-margin-rad of the aircraft XML (with jsbsim.properties applied).",
+    )
+    propeller_efficiency: EfficiencySpec = Field(
+        "none",
+        description="Propeller efficiency η(V) of the point-mass model: none (shaft power = T·V) or "
+        "{airspeed_mps: [...], efficiency: [...]} interpolated linearly, held at the ends; shaft "
+        "power = T·V/η(V). T·V (the paper's measure) is unchanged.",
+    )
+
+    @model_validator(mode="after")
+    def _schedule_fields(self) -> PointMassConfig:
+        if self.bank_limit == "fixed":
+            for name in ("cl_lim_frac", "bank_margin_deg"):
+                if getattr(self, name) is not None:
+                    raise _field_error(name, "expected null unless bank_limit is autopilot_schedule",
+                                       getattr(self, name))  # fmt: skip
+        return self
 
 
 class JSBSimConfig(_Section):
@@ -913,7 +986,7 @@ def _describe(err: dict[str, Any]) -> str:
         msg = msg.removeprefix("Value error, ")
         return f"{prefix}{msg}"
     msg = str(err.get("msg", kind))
-    if kind in ("expected", "heading_spec", "sweep_spec", "union_tag_not_found"):
+    if kind in ("expected", "heading_spec", "sweep_spec", "efficiency_spec", "union_tag_not_found"):
         if kind == "union_tag_not_found":
             msg = "expected a mapping with a 'type' key"
         return f"{prefix}{msg}" + ("" if kind == "expected" else f", got {got!r}")

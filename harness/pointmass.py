@@ -55,6 +55,14 @@ class PointMassPlant(Plant):
     tracking_gains_per_s: (K_V, K_Ψ, K_γ) in 1/s.
     backend: ``numpy`` (vectorized reference), ``compiled`` (numba kernel; paper's and constant
         wind only) or ``auto`` (compiled where it applies and numba is installed).
+    bank_limit_schedule: None (the paper's fixed bank limit μ_max, with C_L ≤ C_Lmax) or
+        ``(cl_lim_frac, margin_rad)``: the JSBSim autopilot's stall-protected schedule
+        μ_lim = min(μ_max, acos(W/(q̄ S cl_lim_frac C_Lmax)) − margin), at least 0 (a 6-DOF trait
+        for the fidelity-gap attribution). Forces the numpy backend.
+    propeller_efficiency: None (shaft power = thrust power) or η(V): a callable of the true
+        airspeed (m/s), or a table ``(airspeeds_mps, efficiencies)`` interpolated linearly (held
+        at the ends). Shaft power = T·V/η(V); T·V and the dynamics are unchanged. Forces the
+        numpy backend.
     """
 
     model = "pointmass"
@@ -71,9 +79,20 @@ class PointMassPlant(Plant):
         tracking_gains_per_s: tuple[float, float, float] = (0.5, 0.5, 0.5),
         gravity_mps2: float = G0_MPS2,
         backend: str = "auto",
+        bank_limit_schedule: tuple[float, float] | None = None,
+        propeller_efficiency=None,
     ):
         if step_s <= 0:
             raise ValueError("step_s must be positive")
+        self._bank_schedule = None
+        if bank_limit_schedule is not None:
+            frac, margin = (float(x) for x in bank_limit_schedule)
+            if not (0.0 < frac and margin >= 0.0):
+                raise ValueError(
+                    f"bank_limit_schedule needs cl_lim_frac > 0 and margin >= 0, got {bank_limit_schedule}"
+                )
+            self._bank_schedule = (frac * vehicle.cl_max, margin)
+        self._eta = _efficiency_function(propeller_efficiency)
         self._n = int(n_flights)
         self.wind = wind
         self.vehicle = vehicle
@@ -141,6 +160,8 @@ class PointMassPlant(Plant):
         """Arguments of the compiled kernel for this wind, or None for the numpy path."""
         if backend not in ("auto", "numpy", "compiled"):
             raise ValueError(f"backend must be auto, numpy or compiled, got {backend!r}")
+        if self._bank_schedule is not None or self._eta is not None:  # 6-DOF traits: numpy path only
+            return None
         if backend == "numpy" or not isinstance(wind, SinusoidalWind | ConstantWind):
             if backend == "compiled":
                 raise ValueError(
@@ -197,8 +218,14 @@ class PointMassPlant(Plant):
         n_v = cg - wgam - v * self._kgam * (gam - self._gamc)
         # (3) lift cannot point down: N_v >= 0
         n_v = np.maximum(n_v, 0.0)
-        # (1) bank limit
-        lim = n_v * self._tan_mu
+        # (1) bank limit: fixed, or the autopilot's stall-protected schedule
+        if self._bank_schedule is None:
+            lim = n_v * self._tan_mu
+        else:
+            cl_lim, margin = self._bank_schedule
+            cos_s = np.minimum(1.0, 1.0 / np.maximum(q * cl_lim, 1e-12))  # W/(q̄ S C_L,lim)
+            mu_lim = np.clip(np.arccos(cos_s) - margin, 0.0, self.vehicle.bank_max_rad)
+            lim = n_v * np.tan(mu_lim)
         n_h = np.clip(n_h, -lim, lim)
         # (2) C_L <= C_Lmax: turn gives way first, then the vertical part
         lmax = self._clmax * q
@@ -226,6 +253,8 @@ class PointMassPlant(Plant):
         dy[_Y] = yd
         dy[_H] = hd
         dy[_E] = p
+        if y.shape[0] > N_STATE:  # shaft energy (propeller efficiency option)
+            dy[N_STATE] = p / self._eta(v * self.norm.v_n_mps)
         return dy, p, cl, np.arctan2(n_h, n_v), (wx, wy, wh)
 
     def _rk4(self, y: Array, tb: float, h: float) -> Array:
@@ -249,7 +278,7 @@ class PointMassPlant(Plant):
         if initial.n != self._n:
             raise ValueError(f"initial conditions for {initial.n} flights, plant has {self._n}")
         L, vn = self.norm.length_m, self.norm.v_n_mps
-        y = np.zeros((N_STATE, self._n))
+        y = np.zeros((N_STATE + (self._eta is not None), self._n))
         y[_V] = initial.airspeed_mps / vn
         y[_PSI] = initial.heading_rad
         y[_X] = initial.x_east_m / L
@@ -305,6 +334,11 @@ class PointMassPlant(Plant):
     def thrust_energy_j(self) -> Array:
         return self._y[_E] * self.norm.power_w * self.norm.time_s
 
+    def shaft_energy_j(self) -> Array:
+        if self._y.shape[0] > N_STATE:
+            return self._y[N_STATE] * self.norm.power_w * self.norm.time_s
+        return self.thrust_energy_j()
+
     def health(self):
         finite = np.all(np.isfinite(self._y), axis=0)
         ok = finite & (self._y[_V] > 0.0)
@@ -318,6 +352,7 @@ class PointMassPlant(Plant):
         _, p, cl, mu, (wx, wy, wh) = self._controls_and_rates(y, self._t)
         pw = p * self.norm.power_w
         n = self._n
+        eta = np.ones(n) if self._eta is None else np.broadcast_to(self._eta(y[_V] * vn), (n,)).astype(float)
         row = {
             "t_s": np.full(n, self._t * self.norm.time_s),
             "x_east_m": y[_X] * L,
@@ -331,8 +366,8 @@ class PointMassPlant(Plant):
             "cl": cl,
             "throttle": pw / self.vehicle.p_max_w,
             "thrust_power_w": pw,
-            "shaft_power_w": pw,
-            "prop_efficiency": np.ones(n),
+            "shaft_power_w": pw / eta,
+            "prop_efficiency": eta,
             "wind_east_mps": np.broadcast_to(wx * vn, (n,)).astype(float),
             "wind_north_mps": np.broadcast_to(wy * vn, (n,)).astype(float),
             "wind_up_mps": np.broadcast_to(np.asarray(wh) * vn, (n,)).astype(float),
@@ -342,3 +377,21 @@ class PointMassPlant(Plant):
         }
         assert tuple(row) == HISTORY_COLUMNS
         return row
+
+
+def _efficiency_function(spec):
+    """η(V) from None, a callable, or a table (airspeeds m/s increasing, efficiencies in (0, 1])."""
+    if spec is None:
+        return None
+    if callable(spec):
+        return spec
+    speeds, eff = (np.asarray(a, float) for a in spec)
+    if speeds.ndim != 1 or speeds.shape != eff.shape or speeds.size < 1:
+        raise ValueError("propeller_efficiency table: expected two equal-length 1-D sequences")
+    if np.any(np.diff(speeds) <= 0) or np.any(eff <= 0) or np.any(eff > 1):
+        raise ValueError("propeller_efficiency table: airspeeds must increase and efficiencies be in (0, 1]")
+
+    def eta(v):
+        return np.interp(v, speeds, eff)
+
+    return eta

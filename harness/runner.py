@@ -264,6 +264,7 @@ def _make_plant(task: Task, resolved: dict, wind: WindField, vehicle, rho: float
             characteristic_speed_mps=pm["characteristic_speed_mps"],
             tracking_gains_per_s=(gains["airspeed"], gains["heading"], gains["flight_path"]),
             gravity_mps2=pm["gravity_mps2"],
+            **pointmass_traits(resolved, vehicle),
         )
     if task.model == "jsbsim":
         from harness.jsbsim_plant import JSBSimPlant
@@ -278,6 +279,26 @@ def _make_plant(task: Task, resolved: dict, wind: WindField, vehicle, rho: float
             properties=js.get("properties") or {},
         )
     raise ValueError(f"unknown model {task.model!r}")
+
+
+def pointmass_traits(resolved: dict, vehicle) -> dict:
+    """The point-mass options of ``pointmass.bank_limit`` / ``propeller_efficiency`` (6-DOF traits)."""
+    pm = resolved["pointmass"]
+    out: dict = {}
+    if pm.get("bank_limit", "fixed") == "autopilot_schedule":
+        from harness.aircraft_params import autopilot_limits
+
+        ap = autopilot_limits((resolved.get("jsbsim") or {}).get("properties"), vehicle)
+        frac = pm.get("cl_lim_frac")
+        margin = pm.get("bank_margin_deg")
+        out["bank_limit_schedule"] = (
+            ap.cl_lim_frac if frac is None else float(frac),
+            ap.bank_margin_rad if margin is None else math.radians(float(margin)),
+        )
+    eta = pm.get("propeller_efficiency", "none")
+    if isinstance(eta, dict):
+        out["propeller_efficiency"] = (tuple(eta["airspeed_mps"]), tuple(eta["efficiency"]))
+    return out
 
 
 @dataclass

@@ -144,6 +144,9 @@ def test_run_writes_all_outputs(tmp_path, fake_runner, capsys):
         "experiment.yaml",
         "flights.parquet",
         "manifest.json",
+        "report",
+        "report.html",
+        "report.md",
         "summary.csv",
     ]
     assert fake_runner.calls == [dict(out_dir=out, workers=3, scheduler=None, resume=False)]

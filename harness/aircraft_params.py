@@ -1,0 +1,102 @@
+"""Numbers of the JSBSim aircraft read from its XML, without loading JSBSim.
+
+The autopilot and aerodynamics declare their gains and limits as ``<property value="v"> name
+</property>`` in ``aircraft/scaneagle/Systems/*.xml``. :func:`aircraft_properties` returns those
+values as the plant would see them at start-up: the XML default, then what the plant writes from
+vehicle.yaml (``aero/cl-max``, ``ap/bank-max-deg``, ...), then an experiment's
+``jsbsim.properties`` overrides. The point-mass model's ``bank_limit: autopilot_schedule`` and the
+fidelity-gap report read the bank-limit schedule from here, so nothing is hard-coded twice.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+from harness.vehicle import AIRCRAFT_DIR, Vehicle, load_vehicle
+
+DEFAULT_AIRCRAFT_DIR = AIRCRAFT_DIR / "scaneagle"
+
+
+def xml_properties(aircraft_dir: str | Path = DEFAULT_AIRCRAFT_DIR) -> dict[str, float]:
+    """Every ``<property value=...>`` declared in ``Systems/*.xml`` (name -> value)."""
+    out: dict[str, float] = {}
+    for path in sorted(Path(aircraft_dir, "Systems").glob("*.xml")):
+        for el in ET.parse(path).getroot().iter("property"):
+            value = el.get("value")
+            if value is None or not (el.text or "").strip():
+                continue
+            try:
+                out[el.text.strip()] = float(value)
+            except ValueError:
+                continue
+    return out
+
+
+def aircraft_properties(
+    properties: dict[str, float] | None = None,
+    vehicle: Vehicle | None = None,
+    aircraft_dir: str | Path = DEFAULT_AIRCRAFT_DIR,
+) -> dict[str, float]:
+    """The XML values with the plant's vehicle writes and ``properties`` applied on top."""
+    v = vehicle if vehicle is not None else load_vehicle()
+    out = xml_properties(aircraft_dir)
+    out.update({"aero/cd0": v.cd0, "aero/k-induced": v.k_induced, "aero/cl-max": v.cl_max,
+                "ap/bank-max-deg": v.bank_max_deg})  # fmt: skip
+    out.update({k: float(x) for k, x in (properties or {}).items()})
+    return out
+
+
+@dataclass(frozen=True)
+class AutopilotLimits:
+    """The JSBSim autopilot's bank-limit schedule and angle-of-attack limit (SI, rad)."""
+
+    bank_max_rad: float
+    cl_lim_frac: float
+    bank_margin_rad: float
+    cl_max: float
+    cl0: float
+    cl_alpha_per_rad: float
+    alpha_margin_rad: float
+
+    @property
+    def cl_lim(self) -> float:
+        """C_L,lim = cl-lim-frac · C_Lmax of the bank schedule."""
+        return self.cl_lim_frac * self.cl_max
+
+    @property
+    def alpha_stall_rad(self) -> float:
+        return (self.cl_max - self.cl0) / self.cl_alpha_per_rad
+
+    @property
+    def cl_alpha_limit(self) -> float:
+        """C_L at the angle-of-attack limiter, α_stall − alpha-margin."""
+        return self.cl0 + self.cl_alpha_per_rad * (self.alpha_stall_rad - self.alpha_margin_rad)
+
+    def bank_limit_rad(self, weight_n, qbar_s_n):
+        """min(bank-max, acos(W/(q̄ S C_L,lim)) − margin), at least 0 (arrays welcome)."""
+        import numpy as np
+
+        c = np.minimum(
+            1.0, np.asarray(weight_n, float) / np.maximum(np.asarray(qbar_s_n, float) * self.cl_lim, 1e-12)
+        )
+        return np.maximum(0.0, np.minimum(self.bank_max_rad, np.arccos(c) - self.bank_margin_rad))
+
+
+def autopilot_limits(
+    properties: dict[str, float] | None = None,
+    vehicle: Vehicle | None = None,
+    aircraft_dir: str | Path = DEFAULT_AIRCRAFT_DIR,
+) -> AutopilotLimits:
+    p = aircraft_properties(properties, vehicle, aircraft_dir)
+    return AutopilotLimits(
+        bank_max_rad=math.radians(p["ap/bank-max-deg"]),
+        cl_lim_frac=p["ap/cl-lim-frac"],
+        bank_margin_rad=p["ap/bank-margin-rad"],
+        cl_max=p["aero/cl-max"],
+        cl0=p["aero/cl0"],
+        cl_alpha_per_rad=p["aero/cl-alpha"],
+        alpha_margin_rad=p["ap/alpha-margin-rad"],
+    )
