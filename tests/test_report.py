@@ -1,0 +1,368 @@
+"""The fidelity-gap report on a small real run of both models (made once per session)."""
+
+from __future__ import annotations
+
+import base64
+import math
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from harness import cli
+from harness.atmosphere import isa_density
+from harness.plant import InitialConditions
+from harness.pointmass import PointMassPlant
+from harness.report import NA_HISTORY, benefit_table, build_report, load_run, paired_flights
+from harness.vehicle import load_vehicle
+from harness.wind import ConstantWind
+
+ROOT = Path(__file__).resolve().parents[1]
+
+SMALL = """
+name: report-test
+models: [pointmass, jsbsim]
+jsbsim: {variants: [ideal]}
+history: {enabled: true, rate_hz: 2}
+guidance: {strategies: [reference, both]}
+evaluation: {updates: 3, initial_headings_deg: [0, 90]}
+sweep:
+  wind.wavenumber_rad_per_m: [1.0e-3, 2.0e-3]
+"""
+
+
+@pytest.fixture(scope="session")
+def run_dir(tmp_path_factory):
+    """A real run of both models, flown and reported by ``harness run`` (report at the end)."""
+    d = tmp_path_factory.mktemp("report")
+    yaml = d / "small.yaml"
+    yaml.write_text(SMALL)
+    out = d / "run"
+    assert cli.main(["run", str(yaml), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
+    return out
+
+
+def _md_figures(md: str) -> list[str]:
+    return re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
+
+
+def test_report_is_built_by_run_with_every_figure(run_dir):
+    html = (run_dir / "report.html").read_text()
+    md = (run_dir / "report.md").read_text()
+    figs = _md_figures(md)
+    assert len(figs) >= 4  # benefit, gap, stages, time histories, attribution
+    for f in figs:
+        assert f.startswith("report/") and (run_dir / f).is_file(), f
+        assert (run_dir / f).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    imgs = re.findall(r'<img [^>]*src="([^"]+)"', html)
+    assert len(imgs) == len(figs)
+    for src in imgs:
+        assert src.startswith("data:image/png;base64,")
+        assert base64.b64decode(src.split(",", 1)[1])[:8] == b"\x89PNG\r\n\x1a\n"
+    # self-contained, no script
+    assert "<script" not in html.lower() and "http://" not in html and "https://" not in html
+    assert "<link" not in html.lower()
+    for section in ("Benefit per model", "Gap by stages", "Paired flights", "Time histories",
+                    "Gap attribution", "Failed flights", "claims on this run", "Provenance"):  # fmt: skip
+        assert section in html and section in md
+    assert (run_dir / "report" / "paired_flights.csv").is_file()
+
+
+def _recompute(flights: pd.DataFrame) -> pd.DataFrame:
+    """Mean power and pairwise-complete benefit, independently of harness.summary."""
+    rows = []
+    for (m, v, sp), g in flights.groupby(["model", "variant", "sweep_point"]):
+        ref = (
+            g[(g.strategy == "reference") & (g.status == "ok")].set_index("initial_heading_deg").mean_power_w
+        )
+        for st, s in g.groupby("strategy"):
+            ok = s[s.status == "ok"].set_index("initial_heading_deg").mean_power_w
+            common = ok.index.intersection(ref.index)
+            b = 100 * (ref[common].mean() - ok[common].mean()) / ref[common].mean()
+            rows.append({"model": m, "variant": v, "sweep_point": sp, "strategy": st, "P": ok.mean(), "B": b})
+    return pd.DataFrame(rows)
+
+
+def test_tables_equal_an_independent_recomputation(run_dir):
+    flights = pd.read_parquet(run_dir / "flights.parquet")
+    run = load_run(run_dir)
+    bt = benefit_table(run.flights, run.sweep_paths)
+    # the CSV written by the report is the same table
+    csv = pd.read_csv(run_dir / "report" / "benefit_table.csv")
+    assert len(csv) == len(bt)
+    ref = _recompute(flights)
+    merged = bt.merge(ref, on=["model", "variant", "sweep_point", "strategy"], validate="one_to_one")
+    assert len(merged) == len(bt) == 2 * 2 * 2
+    np.testing.assert_allclose(merged.mean_power_w, merged.P, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(merged.benefit_pct, merged.B, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(csv.mean_power_w, bt.mean_power_w, rtol=1e-12)
+    # gap = 6-DOF minus point-mass at the same sweep point and strategy
+    pm = ref[ref.model == "pointmass"].set_index(["sweep_point", "strategy"]).B
+    six = merged[merged.model == "jsbsim"]
+    expect = [
+        six_b - pm[(sp, st)] for six_b, sp, st in zip(six.B, six.sweep_point, six.strategy, strict=True)
+    ]
+    got = six.gap_pct.to_numpy()
+    mask = six.strategy.to_numpy() != "reference"
+    np.testing.assert_allclose(got[mask], np.array(expect)[mask], atol=1e-9)
+    # per-heading gap spread
+    for _, r in six[mask].iterrows():
+        g = flights[flights.sweep_point == r.sweep_point]
+        per = {}
+        for m in ("pointmass", "jsbsim"):
+            x = g[g.model == m].set_index(["strategy", "initial_heading_deg"]).mean_power_w
+            per[m] = 100 * (x["reference"] - x[r.strategy]) / x["reference"]
+        gaps = per["jsbsim"] - per["pointmass"]
+        assert r.gap_heading_std_pct == pytest.approx(gaps.std(ddof=1), abs=1e-9)
+        assert r.gap_heading_iqr_pct == pytest.approx(gaps.quantile(0.75) - gaps.quantile(0.25), abs=1e-9)
+
+
+def test_paired_flights_metrics(run_dir):
+    flights = pd.read_parquet(run_dir / "flights.parquet")
+    pf = pd.read_csv(run_dir / "report" / "paired_flights.csv")
+    six = flights[flights.model == "jsbsim"]
+    assert sorted(pf.flight_id) == sorted(six.flight_id)
+    fl = flights.set_index("flight_id")
+    for _, r in pf.iterrows():
+        a, b = fl.loc[r.flight_id], fl.loc[r.pm_flight_id]
+        assert b.model == "pointmass"
+        assert (a.sweep_point, a.strategy, a.initial_heading_deg) == (
+            b.sweep_point,
+            b.strategy,
+            b.initial_heading_deg,
+        )
+        assert r.power_ratio == pytest.approx(a.mean_power_w / b.mean_power_w, rel=1e-12)
+    # history metrics computed; point-mass has no alpha; 6-DOF alpha positive
+    assert pf.peak_alpha_deg.notna().all() and (pf.peak_alpha_deg > 0).all()
+    assert pf.track_rms_m.notna().all() and (pf.track_rms_m >= 0).all()
+    assert (pf.altitude_band_m > 0).all() and (pf.pm_altitude_band_m >= 0).all()
+    # "both" turns: the 6-DOF banks harder than the point-mass (proportional bank command)
+    both = pf[pf.strategy == "both"]
+    assert (both.peak_bank_deg > both.pm_peak_bank_deg).all()
+    # tracking errors from the update logs: reference flights track the constant command
+    ref = pf[pf.strategy == "reference"]
+    assert (ref.pm_airspeed_track_rms_mps < 1e-9).all()
+
+
+def test_history_off_says_na(run_dir, tmp_path):
+    d = tmp_path / "nohist"
+    shutil.copytree(run_dir, d)
+    shutil.rmtree(d / "history")
+    rep = build_report(d, attribution=False, log=lambda m: None)
+    pf = pd.read_csv(d / "report" / "paired_flights.csv")
+    assert (pf.track_rms_m == NA_HISTORY).all() and (pf.peak_bank_deg == NA_HISTORY).all()
+    assert pf.airspeed_track_rms_mps.notna().all()  # from the update logs
+    assert NA_HISTORY in rep.html.read_text()
+    assert paired_flights(load_run(d)).attrs["history"] is False
+
+
+def test_failed_flights_edited_are_listed(run_dir, tmp_path):
+    d = tmp_path / "edited"
+    shutil.copytree(run_dir, d)
+    f = pd.read_parquet(d / "flights.parquet")
+    ids = f[(f.model == "jsbsim") & (f.strategy == "both")].flight_id.iloc[:2].tolist()
+    f.loc[f.flight_id.isin(ids), ["status", "reason"]] = ["failed", "injected by the test: gear fell off"]
+    f.loc[f.flight_id.isin(ids), "mean_power_w"] = np.nan
+    f.to_parquet(d / "flights.parquet", index=False)
+    rep = build_report(d, attribution=False, log=lambda m: None)
+    ff = rep.tables["failed_flights"]
+    assert sorted(ff.flight_id) == sorted(ids)
+    assert (ff.reason == "injected by the test: gear fell off").all()
+    assert "gear fell off" in rep.html.read_text() and "gear fell off" in rep.md.read_text()
+
+
+def test_real_failures_are_reported(tmp_path):
+    yaml = tmp_path / "fail.yaml"
+    yaml.write_text(
+        SMALL.replace("updates: 3", "updates: 2, altitude_band_m: 0.02").replace(
+            "[1.0e-3, 2.0e-3]", "[2.0e-3]"
+        )
+    )
+    out = tmp_path / "run"
+    assert (
+        cli.main(["run", str(yaml), "--out", str(out), "--workers", "1", "--no-progress", "--no-report"]) == 0
+    )
+    flights = pd.read_parquet(out / "flights.parquet")
+    failed = flights[flights.status != "ok"]
+    assert len(failed) >= 1  # the 6-DOF turns leave a 2 cm band
+    rep = build_report(out, attribution=False, log=lambda m: None)
+    ff = rep.tables["failed_flights"]
+    assert sorted(ff.flight_id) == sorted(failed.flight_id)
+    assert ff.reason.str.contains("band").all()
+    html = rep.html.read_text()
+    for r in failed.reason:
+        assert r.split(" (")[0] in html
+
+
+def _chromium() -> str | None:
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        p = shutil.which(name)
+        if p:
+            return p
+    return None
+
+
+def test_html_opens_in_headless_chromium(run_dir, tmp_path):
+    exe = _chromium()
+    if exe is None:
+        pytest.skip("headless Chromium not installed (.ci/run installs it)")
+    png = tmp_path / "shot.png"
+    proc = subprocess.run(
+        [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         f"--user-data-dir={tmp_path / 'profile'}", "--enable-logging=stderr", "--v=0",
+         f"--screenshot={png}", "--window-size=1280,900", (run_dir / "report.html").as_uri()],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert png.is_file(), proc.stderr[-2000:]
+    console = [ln for ln in proc.stderr.splitlines() if "CONSOLE" in ln or "Uncaught" in ln]
+    assert not console, console
+    import matplotlib.image as mpimg  # noqa: PLC0415
+
+    img = mpimg.imread(png)
+    assert img.shape[0] == 900 and img.shape[1] == 1280
+    rgb = img[..., :3]
+    assert rgb.std() > 0.05  # not a blank page
+    dark = (rgb.mean(axis=2) < 0.5).mean()
+    assert 0.005 < dark < 0.6  # text and figures on a light page
+
+
+def test_report_on_a_non_run_directory_is_one_line_exit_2(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "harness.cli", "report", str(tmp_path)], capture_output=True,
+                          text=True, cwd=ROOT)  # fmt: skip
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("harness: error:") and "not a run directory" in lines[0]
+
+
+def test_unknown_flight_is_an_input_error(run_dir, capsys):
+    assert cli.main(["report", str(run_dir), "--flight", "99999", "--no-attribution"]) == 2
+    assert "no such flight" in capsys.readouterr().err
+
+
+def test_flight_option_selects_the_pair(run_dir, tmp_path):
+    d = tmp_path / "sel"
+    shutil.copytree(run_dir, d)
+    flights = pd.read_parquet(d / "flights.parquet")
+    six = int(flights[flights.model == "jsbsim"].flight_id.iloc[-1])
+    pm = flights[(flights.model == "pointmass")].set_index(["sweep_point", "strategy", "initial_heading_deg"])
+    r = flights.set_index("flight_id").loc[six]
+    pm_id = int(pm.loc[(r.sweep_point, r.strategy, r.initial_heading_deg), "flight_id"])
+    rep = build_report(d, flight=six, attribution=False, log=lambda m: None)
+    assert (d / "report" / f"flight_{pm_id}.png") in rep.figures
+
+
+def test_attribution_is_saved_and_reused(run_dir):
+    attr = run_dir / "attribution"
+    names = sorted(p.name for p in attr.iterdir() if p.is_dir())
+    assert names == ["all-ideal", "bank_limit", "time_constants-ideal"]
+    for n in names:
+        assert (attr / n / "flights.parquet").is_file() and (attr / n / "summary.csv").is_file()
+        exp = (attr / n / "experiment.yaml").read_text()
+        assert "- pointmass" in exp and "jsbsim\n" not in exp.split("models:")[1].split("atmosphere")[0]
+    before = {n: (attr / n / "flights.parquet").stat().st_mtime_ns for n in names}
+    meas = (attr / "measurements.json").stat().st_mtime_ns
+    rep = build_report(run_dir, log=lambda m: None)
+    assert {n: (attr / n / "flights.parquet").stat().st_mtime_ns for n in names} == before
+    assert (attr / "measurements.json").stat().st_mtime_ns == meas
+    at = rep.tables["attribution"]
+    assert set(at.trait) == set(names) and (at.measure == "thrust").all()
+    m = rep.tables["measurements"]
+    assert m.measured.str.contains("time constants").any()
+    # the measured time constants are plausible (docs/jsbsim-aircraft.md: 5 % settling 1.1 s and 5.7 s)
+    import json  # noqa: PLC0415
+
+    tc = json.loads((attr / "measurements.json").read_text())["time_constants"]["ideal"]
+    assert 0.1 < tc["tau_airspeed_s"] < 1.5 and 1.0 < tc["tau_heading_s"] < 4.0
+    # gap bookkeeping: delta = B(pm + trait) - B(pm), fraction = delta / gap
+    row = at.iloc[0]
+    assert row.delta_pts == pytest.approx(row.B_pointmass_trait_pct - row.B_pointmass_pct)
+    assert row.gap_pts == pytest.approx(row.B_6dof_pct - row.B_pointmass_pct)
+
+
+# ---------------------------------------------------------------------------------------------
+# the 6-DOF traits as point-mass options, on cases with a known direction
+# ---------------------------------------------------------------------------------------------
+
+
+def _heading_step(k_psi: float, *, schedule=None, eta=None, duration_s=30.0, step_deg=30.0):
+    v = load_vehicle()
+    rho = isa_density(0.0)
+    vs = v.endurance_speed_mps(rho)
+    p = PointMassPlant(1, ConstantWind(0.0, 90.0), v, rho, 0.05, tracking_gains_per_s=(0.5, k_psi, 0.5),
+                       bank_limit_schedule=schedule, propeller_efficiency=eta, backend="numpy")  # fmt: skip
+    p.reset(InitialConditions.broadcast(1, x_east_m=0.0, y_north_m=0.0, altitude_m=0.0, airspeed_mps=vs,
+                                        heading_rad=0.0))  # fmt: skip
+    p.command(np.array([vs]), np.array([math.radians(step_deg)]), np.array([0.0]))
+    banks = []
+    for _ in range(round(duration_s / 0.5)):
+        p.advance(0.5)
+        banks.append(abs(p.record()["bank_deg"][0]))
+    return p, max(banks)
+
+
+def test_slower_heading_gain_costs_less_turn_energy():
+    # Level turn: extra induced power ∝ tan²μ; a first-order turn of Δψ has ∫tan²μ dt ∝ K_Ψ.
+    still = _heading_step(0.5, step_deg=0.0)[0].thrust_energy_j()[0]
+    fast = _heading_step(1.0)[0].thrust_energy_j()[0] - still
+    slow = _heading_step(0.25)[0].thrust_energy_j()[0] - still
+    assert fast > slow > 0
+    assert fast / slow == pytest.approx(4.0, rel=0.25)
+
+
+def test_bank_limit_schedule_caps_the_bank_and_the_turn_energy():
+    from harness.aircraft_params import autopilot_limits  # noqa: PLC0415
+
+    ap = autopilot_limits()
+    sched = (ap.cl_lim_frac, ap.bank_margin_rad)
+    fixed_p, fixed_bank = _heading_step(3.0)
+    sch_p, sch_bank = _heading_step(3.0, schedule=sched)
+    v = load_vehicle()
+    rho = isa_density(0.0)
+    vs = v.endurance_speed_mps(rho)
+    lim = math.degrees(ap.bank_limit_rad(v.weight_n(), 0.5 * rho * vs**2 * v.wing_area_m2))
+    assert sch_bank <= lim + 0.3 < fixed_bank  # fixed: C_Lmax-bound (~33.6 deg)
+    assert sch_p.thrust_energy_j()[0] < fixed_p.thrust_energy_j()[0]
+    # a gentle turn (peak bank atan(V K_Ψ Δψ / g) ≈ 19°) reaches neither limit: no change
+    a, bank_a = _heading_step(0.3)
+    b, _ = _heading_step(0.3, schedule=sched)
+    assert bank_a < lim - 2
+    assert b.thrust_energy_j()[0] == pytest.approx(a.thrust_energy_j()[0], rel=1e-12)
+
+
+def test_propeller_efficiency_raises_shaft_power_by_one_over_eta():
+    p0, _ = _heading_step(0.5)
+    p1, _ = _heading_step(0.5, eta=([10.0, 40.0], [0.8, 0.8]))
+    assert p1.thrust_energy_j()[0] == pytest.approx(p0.thrust_energy_j()[0], rel=1e-12)  # T·V unchanged
+    assert p1.shaft_energy_j()[0] == pytest.approx(p1.thrust_energy_j()[0] / 0.8, rel=1e-9)
+    assert p0.shaft_energy_j()[0] == p0.thrust_energy_j()[0]
+    rec = p1.record()
+    assert rec["prop_efficiency"][0] == pytest.approx(0.8)
+    assert rec["shaft_power_w"][0] == pytest.approx(rec["thrust_power_w"][0] / 0.8)
+
+
+def test_traits_from_yaml_through_the_runner(tmp_path):
+    from harness.experiment import expand_flights, parse_experiment  # noqa: PLC0415
+    from harness.runner import run_flights  # noqa: PLC0415
+
+    base = """
+name: traits
+guidance: {strategies: [reference, heading]}
+evaluation: {updates: 4, initial_headings_deg: [0, 90]}
+pointmass: {tracking_gains_per_s: {heading: 3.0}%s}
+"""
+    res = {}
+    for key, extra in (("plain", ""), ("sched", ", bank_limit: autopilot_schedule"),
+                       ("eta", ", propeller_efficiency: {airspeed_mps: [15, 40], efficiency: [0.7, 0.7]}")):  # fmt: skip
+        exp = parse_experiment(base % extra)
+        res[key] = run_flights(exp, expand_flights(exp), workers=1)
+    assert (res["plain"].status == "ok").all() and (res["sched"].status == "ok").all()
+    h = res["plain"].strategy == "heading"
+    assert not np.allclose(res["sched"].mean_power_w[h], res["plain"].mean_power_w[h])
+    np.testing.assert_allclose(res["eta"].mean_power_w, res["plain"].mean_power_w, rtol=1e-12)
+    np.testing.assert_allclose(res["eta"].shaft_mean_power_w, res["eta"].mean_power_w / 0.7, rtol=1e-9)
