@@ -435,6 +435,12 @@ class PointMassConfig(_Section):
         description="Margin subtracted from the stall-protected bank of autopilot_schedule, deg; null = "
         "ap/bank-margin-rad of the aircraft XML (with jsbsim.properties applied).",
     )
+    heading_loop: Literal["first_order", "autopilot"] = Field(
+        "first_order",
+        description="Heading tracking of the point-mass model: first_order (the paper's, gain K_Ψ) or "
+        "autopilot (the JSBSim autopilot's bank = ap/heading-kp · heading error, clipped to the bank "
+        "limit, reached at once; a 6-DOF trait, see docs/fidelity-gap.md).",
+    )
     propeller_efficiency: EfficiencySpec = Field(
         "none",
         description="Propeller efficiency η(V) of the point-mass model: none (shaft power = T·V) or "

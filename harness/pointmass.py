@@ -63,6 +63,9 @@ class PointMassPlant(Plant):
         airspeed (m/s), or a table ``(airspeeds_mps, efficiencies)`` interpolated linearly (held
         at the ends). Shaft power = T·V/η(V); T·V and the dynamics are unchanged. Forces the
         numpy backend.
+    heading_bank_gain: None (the paper's first-order heading law with K_Ψ) or k (rad of bank per
+        rad of heading error): the JSBSim autopilot's heading loop, bank μ = clip(k·(Ψ_c − Ψ),
+        ±bank limit) reached at once (no roll lag, no wind-rate compensation). Forces numpy.
     """
 
     model = "pointmass"
@@ -81,6 +84,7 @@ class PointMassPlant(Plant):
         backend: str = "auto",
         bank_limit_schedule: tuple[float, float] | None = None,
         propeller_efficiency=None,
+        heading_bank_gain: float | None = None,
     ):
         if step_s <= 0:
             raise ValueError("step_s must be positive")
@@ -93,6 +97,7 @@ class PointMassPlant(Plant):
                 )
             self._bank_schedule = (frac * vehicle.cl_max, margin)
         self._eta = _efficiency_function(propeller_efficiency)
+        self._k_bank = None if heading_bank_gain is None else float(heading_bank_gain)
         self._n = int(n_flights)
         self.wind = wind
         self.vehicle = vehicle
@@ -160,7 +165,9 @@ class PointMassPlant(Plant):
         """Arguments of the compiled kernel for this wind, or None for the numpy path."""
         if backend not in ("auto", "numpy", "compiled"):
             raise ValueError(f"backend must be auto, numpy or compiled, got {backend!r}")
-        if self._bank_schedule is not None or self._eta is not None:  # 6-DOF traits: numpy path only
+        if (
+            self._bank_schedule is not None or self._eta is not None or self._k_bank is not None
+        ):  # 6-DOF traits
             return None
         if backend == "numpy" or not isinstance(wind, SinusoidalWind | ConstantWind):
             if backend == "compiled":
@@ -214,10 +221,15 @@ class PointMassPlant(Plant):
 
         q = self._rho * v * v
         epsi = np.mod(psi - self._psic + math.pi, 2.0 * math.pi) - math.pi
-        n_h = wpsi - v * cg * self._kpsi * epsi
+        if self._k_bank is None:
+            n_h = wpsi - v * cg * self._kpsi * epsi
+        else:  # autopilot heading loop: bank proportional to the heading error (clipped below)
+            n_h = None
         n_v = cg - wgam - v * self._kgam * (gam - self._gamc)
         # (3) lift cannot point down: N_v >= 0
         n_v = np.maximum(n_v, 0.0)
+        if n_h is None:
+            n_h = n_v * np.tan(np.clip(-self._k_bank * epsi, -1.5, 1.5))
         # (1) bank limit: fixed, or the autopilot's stall-protected schedule
         if self._bank_schedule is None:
             lim = n_v * self._tan_mu

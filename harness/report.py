@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from harness.aircraft_params import AutopilotLimits, autopilot_limits
+from harness.aircraft_params import AutopilotLimits, aircraft_properties, autopilot_limits
 from harness.atmosphere import isa_density
 from harness.errors import HarnessError
 from harness.experiment import Experiment, ExperimentError, expand_flights, load_experiment
@@ -744,6 +744,10 @@ def attribution_traits(run: RunData, measured: dict) -> list[Trait]:
             "bank_margin_deg": math.degrees(ap.bank_margin_rad)}  # fmt: skip
     traits = [Trait("bank_limit", f"(a) bank-limit schedule (C_L,lim = {ap.cl_lim_frac:g}·C_Lmax, margin "
                     f"{math.degrees(ap.bank_margin_rad):.2f}°)", variants, bank)]  # fmt: skip
+    k = aircraft_properties(exp.jsbsim.properties, load_vehicle())["ap/heading-kp"]
+    traits.append(Trait("heading_loop", f"(d) autopilot heading loop: bank = {k:g}·heading error, clipped to the "
+                        "bank-limit schedule (needs (a): flown with it)", variants,
+                        {"heading_loop": "autopilot", **bank}))  # fmt: skip
     gains = {}
     for v in variants:
         m = measured["time_constants"][v]
@@ -764,7 +768,7 @@ def attribution_traits(run: RunData, measured: dict) -> list[Trait]:
         traits.append(Trait("propeller_efficiency", "(c) propeller efficiency η(V) (shaft power only)", ("propeller",),
                             {"propeller_efficiency": eta_pm}))  # fmt: skip
     for v in variants:
-        pm = dict(bank)
+        pm = {**bank, "heading_loop": "autopilot"}
         if v in gains:
             pm["tracking_gains_per_s"] = gains[v]
         if v == "propeller" and eta_pm is not None:

@@ -295,6 +295,12 @@ def pointmass_traits(resolved: dict, vehicle) -> dict:
             ap.cl_lim_frac if frac is None else float(frac),
             ap.bank_margin_rad if margin is None else math.radians(float(margin)),
         )
+    if pm.get("heading_loop", "first_order") == "autopilot":
+        from harness.aircraft_params import aircraft_properties
+
+        out["heading_bank_gain"] = aircraft_properties(
+            (resolved.get("jsbsim") or {}).get("properties"), vehicle
+        )["ap/heading-kp"]
     eta = pm.get("propeller_efficiency", "none")
     if isinstance(eta, dict):
         out["propeller_efficiency"] = (tuple(eta["airspeed_mps"]), tuple(eta["efficiency"]))

@@ -260,7 +260,7 @@ def test_flight_option_selects_the_pair(run_dir, tmp_path):
 def test_attribution_is_saved_and_reused(run_dir):
     attr = run_dir / "attribution"
     names = sorted(p.name for p in attr.iterdir() if p.is_dir())
-    assert names == ["all-ideal", "bank_limit", "time_constants-ideal"]
+    assert names == ["all-ideal", "bank_limit", "heading_loop", "time_constants-ideal"]
     for n in names:
         assert (attr / n / "flights.parquet").is_file() and (attr / n / "summary.csv").is_file()
         exp = (attr / n / "experiment.yaml").read_text()
@@ -357,12 +357,14 @@ evaluation: {updates: 4, initial_headings_deg: [0, 90]}
 pointmass: {tracking_gains_per_s: {heading: 3.0}%s}
 """
     res = {}
-    for key, extra in (("plain", ""), ("sched", ", bank_limit: autopilot_schedule"),
+    for key, extra in (("plain", ""), ("sched", ", bank_limit: autopilot_schedule"), ("loop", ", heading_loop: autopilot"),
                        ("eta", ", propeller_efficiency: {airspeed_mps: [15, 40], efficiency: [0.7, 0.7]}")):  # fmt: skip
         exp = parse_experiment(base % extra)
         res[key] = run_flights(exp, expand_flights(exp), workers=1)
     assert (res["plain"].status == "ok").all() and (res["sched"].status == "ok").all()
     h = res["plain"].strategy == "heading"
     assert not np.allclose(res["sched"].mean_power_w[h], res["plain"].mean_power_w[h])
+    assert (res["loop"].status == "ok").all()
+    assert not np.allclose(res["loop"].mean_power_w[h], res["plain"].mean_power_w[h])
     np.testing.assert_allclose(res["eta"].mean_power_w, res["plain"].mean_power_w, rtol=1e-12)
     np.testing.assert_allclose(res["eta"].shaft_mean_power_w, res["eta"].mean_power_w / 0.7, rtol=1e-9)
