@@ -100,7 +100,7 @@ def sincos(x):
     the neglected k·π/2_3 is below 1e-28 for |x| < 1e5); fdlibm's minimax polynomials for sin
     and cos on [-π/4, π/4] (Horner with FMA); the quadrant k mod 4 from the low bits of the
     rounding constant, by selects and a sign-bit xor. Error against libm ≤ 2.3e-16 absolute
-    (one or two ulp) up to |x| = 1e5, what the tests check; sincos(±0) = (±0, 1) exactly;
+    (one or two ulp) up to |x| = 1e5, what the tests check; sincos(±0) = (+0, 1) exactly;
     NaN and ±inf give NaN.
     """
     kr = fma(x, _TWO_OVER_PI, _ROUND)  # low bits of kr: k = round(x·2/π) in two's complement

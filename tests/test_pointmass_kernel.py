@@ -1,0 +1,150 @@
+"""The compiled point-mass kernel: its sin/cos, agreement with the numpy reference, determinism.
+
+The saturating comparison (rtol 1e-8) is tests/test_pointmass.py::test_compiled_kernel_matches_numpy_reference.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from harness.plant import InitialConditions
+from harness.pointmass import PointMassPlant
+from harness.wind import SinusoidalWind
+
+kern = pytest.importorskip("harness._pointmass_kernel")
+
+SINCOS_TOL = 2.3e-16  # what the kernel's docstring promises against libm (one or two ulp)
+
+
+def _check_sincos(x):
+    s, c = kern.sincos_array(x)
+    assert np.max(np.abs(s - np.sin(x))) <= SINCOS_TOL
+    assert np.max(np.abs(c - np.cos(x))) <= SINCOS_TOL
+
+
+def test_sincos_dense_grid():
+    _check_sincos(np.linspace(-10.0, 10.0, 2_000_001))
+    _check_sincos(np.linspace(-1e-3, 1e-3, 200_001))
+
+
+def test_sincos_large_random_arguments():
+    """Wind phases ω x reach a few thousand rad; checked to 1e5."""
+    rng = np.random.default_rng(5)
+    _check_sincos(rng.uniform(-1e5, 1e5, 2_000_000))
+    _check_sincos(rng.uniform(-3e3, 3e3, 1_000_000))
+
+
+def test_sincos_near_multiples_of_half_pi():
+    k = np.arange(-64_000, 64_000) * (math.pi / 2)
+    _check_sincos(np.concatenate([k, np.nextafter(k, np.inf), np.nextafter(k, -np.inf)]))
+
+
+def test_sincos_special_values():
+    s, c = kern.sincos_array(np.array([0.0, -0.0, np.nan, np.inf, -np.inf]))
+    # exactly (+0, 1) at ±0: the level pass relies on sin γ = 0, cos γ = 1 at γ = +0
+    assert s[0] == 0.0 and not np.signbit(s[0]) and c[0] == 1.0
+    assert s[1] == 0.0 and c[1] == 1.0  # libm gives -0 here, we +0 (equal as numbers)
+    assert np.all(np.isnan(s[2:])) and np.all(np.isnan(c[2:]))
+
+
+def _ic(n, v, heading):
+    return InitialConditions.broadcast(n, x_east_m=0.0, y_north_m=0.0, altitude_m=0.0, airspeed_mps=v,
+                                       heading_rad=heading)  # fmt: skip
+
+
+def test_smooth_flights_match_numpy_to_round_off(vehicle, rho):
+    """No limit binds (checked): the kernel and the numpy reference differ by round-off only.
+
+    Per-flight wind parameters (64 amplitudes and wavenumbers from 3e-4 to 1e-2 rad/m), small
+    airspeed and heading command steps, 100 s. Observed: 2e-15 relative.
+    """
+    n = 64
+    rng = np.random.default_rng(3)
+    wind = SinusoidalWind(9.5, 70.0, rng.uniform(0.02, 0.1, n), rng.uniform(0.02, 0.1, n), np.geomspace(3e-4, 1e-2, n))
+    heads = rng.uniform(-math.pi, math.pi, n)
+    v0 = np.linspace(26.0, 32.0, n)
+    out = []
+    for backend in ("numpy", "compiled"):
+        p = PointMassPlant(n, wind, vehicle, rho, 0.2, backend=backend)
+        p.reset(_ic(n, v0, heads))
+        cl, bank, power = [], [], []
+        for k in range(10):
+            p.command(v0 + (0.1 if k % 2 else -0.1), heads + 0.03 * (k % 3 - 1), np.zeros(n))
+            for _ in range(5):
+                p.advance(2.0)
+                rec = p.record()
+                cl.append(rec["cl"])
+                bank.append(rec["bank_deg"])
+                power.append(rec["thrust_power_w"])
+        assert np.max(cl) < vehicle.cl_max - 0.1 and np.max(np.abs(bank)) < vehicle.bank_max_deg - 5.0
+        assert np.min(power) > vehicle.p_min_w + 100.0 and np.max(power) < vehicle.p_max_w - 100.0
+        out.append((p._y.copy(), p.thrust_energy_j()))
+    np.testing.assert_array_equal(out[1][0][2], 0.0)  # level flight throughout
+    np.testing.assert_allclose(out[1][0], out[0][0], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(out[1][1], out[0][1], rtol=1e-12)
+
+
+def test_clmin_saturation_matches_numpy(vehicle, rho):
+    """With C_Lmin > 0 (the paper's vehicle has 0) the kernel compiles the C_Lmin limit in."""
+    veh = dataclasses.replace(vehicle, cl_min=0.45)
+    n = 16
+    heads = np.radians(np.arange(n) * 22.5)
+    wind = SinusoidalWind(9.5, 90.0, 0.25, 0.25, 5e-3)
+    out = []
+    for backend in ("numpy", "compiled"):
+        p = PointMassPlant(n, wind, veh, rho, 0.2, backend=backend)
+        p.reset(_ic(n, np.linspace(25.0, 40.0, n), heads))
+        peak_min = np.inf
+        for k in range(4):
+            p.command(np.full(n, 41.0) if k % 2 == 0 else np.full(n, 30.0), heads + 0.5 * k, np.zeros(n))
+            for _ in range(10):
+                p.advance(1.0)
+                peak_min = min(peak_min, np.min(p.record()["cl"]))
+        assert peak_min == pytest.approx(veh.cl_min, rel=1e-9)  # the limit binds
+        out.append(p._y.copy())
+    assert np.any(out[1][2] != 0.0)  # it lifts the aircraft off level flight
+    np.testing.assert_allclose(out[1], out[0], rtol=1e-8, atol=1e-7)
+
+
+def _mixed_batch(vehicle, rho, n, rng):
+    """n flights: random wind parameters, speeds and headings, some commanded below stall
+    speed (the vertical lift saturates: γ leaves 0 and the general pass flies them)."""
+    wind = SinusoidalWind(9.5, rng.uniform(0.0, 360.0), rng.uniform(0.0, 0.5, n), rng.uniform(0.0, 0.5, n),
+                          rng.uniform(3e-4, 6.3e-2, n))  # fmt: skip
+    v0 = rng.uniform(19.0, 35.0, n)
+    heads = rng.uniform(-math.pi, math.pi, n)
+    vcmd = np.where(rng.random(n) < 0.1, 14.0, rng.uniform(19.0, 42.0, n))
+    return wind, v0, heads, vcmd
+
+
+def _fly(vehicle, rho, wind, v0, heads, vcmd):
+    n = len(v0)
+    p = PointMassPlant(n, wind, vehicle, rho, 0.2, backend="compiled")
+    p.reset(_ic(n, v0, heads))
+    for k in range(3):
+        p.command(vcmd, heads + (k - 1) * 1.2, np.zeros(n))
+        p.advance(7.0)
+    return p._y.copy()
+
+
+def _take(wind, idx):
+    return SinusoidalWind(wind.mean_speed_mps, wind.direction_deg, wind.amplitude_x[idx], wind.amplitude_y[idx],
+                          wind.wavenumber_rad_per_m[idx])  # fmt: skip
+
+
+def test_flight_does_not_depend_on_batch(vehicle, rho):
+    """A flight's state is bitwise the same alone, at any place in a batch of 1000 (vector lanes,
+    scalar remainder, other blocks), and with the batch reversed; level and non-level flights."""
+    n = 1000
+    rng = np.random.default_rng(11)
+    wind, v0, heads, vcmd = _mixed_batch(vehicle, rho, n, rng)
+    full = _fly(vehicle, rho, wind, v0, heads, vcmd)
+    assert 0 < np.count_nonzero(full[2]) < n  # both passes flew some flights
+    rev = _fly(vehicle, rho, _take(wind, slice(None, None, -1)), v0[::-1], heads[::-1], vcmd[::-1])
+    np.testing.assert_array_equal(rev[:, ::-1], full)
+    nonlevel = np.flatnonzero(full[2] != 0.0)
+    for i in sorted({0, 1, 3, 255, 256, 517, 998, 999, int(nonlevel[0]), int(nonlevel[-1])}):
+        one = _fly(vehicle, rho, _take(wind, [i]), v0[[i]], heads[[i]], vcmd[[i]])
+        np.testing.assert_array_equal(one[:, 0], full[:, i])
