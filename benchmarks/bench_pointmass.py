@@ -5,7 +5,8 @@ Compares, in the same run:
   * baseline: a straightforward numpy version that loops over sweep points (one batch of
     4 x 72 = 288 flights per point, numpy backend);
   * harness: every sweep point in one batch (per-flight wind parameters), compiled kernel.
-The compiled kernel's first-call compile (or cache load) time is reported separately.
+The compiled kernel's compile time is reported separately: cold (a fresh numba cache, in a
+subprocess) and the first call here (a cache load once compiled).
 
     python benchmarks/bench_pointmass.py [--baseline-points N]
 
@@ -16,6 +17,10 @@ scales (the rate per flight-step is independent of the point).
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
+import sys
+import tempfile
 import time
 
 import numpy as np
@@ -51,6 +56,22 @@ def fly(amp, om, backend, vehicle, rho, v_star):
     return res.mean_power_w
 
 
+def cold_compile_s() -> float:
+    """Seconds to compile the kernel with an empty numba cache (a subprocess, a fresh cache dir)."""
+    code = (
+        "import time; t0 = time.perf_counter(); import numpy as np; from harness import _pointmass_kernel as k; "
+        "f = lambda x: k.full(x, 3); y = np.zeros((7, 3)); y[0] = 1.0; "
+        "k.advance_wind_field(y, *(f(v) for v in (1, 0, 0, 0.4, 0.2, 0.2, 1, 1, 0)), "
+        "1.2, 0.03, 0.05, 0.5, 0.5, 0.5, 0.8, 1.5, 0.0, 0.0, 3.0, 0.1, 1); print(time.perf_counter() - t0)"
+    )
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        out = subprocess.run(
+            [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+        )
+    return float(out.stdout.split()[-1])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
@@ -63,6 +84,7 @@ def main() -> None:
     points = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS]
     flight_steps = len(points) * len(STRATEGIES) * len(HEADINGS) * UPDATES * STEPS
 
+    cold = cold_compile_s()
     t0 = time.perf_counter()
     fly(0.25, 1e-3, "compiled", vehicle, rho, v_star)  # first call: compile or load the cache
     warm = time.perf_counter() - t0
@@ -84,6 +106,7 @@ def main() -> None:
     )
 
     print(f"Fig. RB1 study: {len(points)} sweep points, {flight_steps / 1e6:.1f} M flight-steps")
+    print(f"compile, cold numba cache:          {cold:.2f} s")
     print(f"compile / cache load (first call): {warm:.2f} s")
     print(
         f"harness (one batch, compiled):     {t_fast:.2f} s  ({flight_steps / t_fast / 1e6:.2f} M flight-steps/s)"

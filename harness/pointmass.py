@@ -308,9 +308,9 @@ class PointMassPlant(Plant):
     def health(self):
         finite = np.all(np.isfinite(self._y), axis=0)
         ok = finite & (self._y[_V] > 0.0)
-        reasons = [
-            "" if o else ("NaN state" if not f else "airspeed <= 0") for o, f in zip(ok, finite, strict=True)
-        ]
+        reasons = [""] * self._n
+        for i in np.flatnonzero(~ok):
+            reasons[i] = "NaN state" if not finite[i] else "airspeed <= 0"
         return ok, reasons
 
     def record(self) -> dict[str, Array]:

@@ -62,7 +62,9 @@ def test_smooth_flights_match_numpy_to_round_off(vehicle, rho):
     """
     n = 64
     rng = np.random.default_rng(3)
-    wind = SinusoidalWind(9.5, 70.0, rng.uniform(0.02, 0.1, n), rng.uniform(0.02, 0.1, n), np.geomspace(3e-4, 1e-2, n))
+    wind = SinusoidalWind(
+        9.5, 70.0, rng.uniform(0.02, 0.1, n), rng.uniform(0.02, 0.1, n), np.geomspace(3e-4, 1e-2, n)
+    )
     heads = rng.uniform(-math.pi, math.pi, n)
     v0 = np.linspace(26.0, 32.0, n)
     out = []
