@@ -520,6 +520,16 @@ def _check_triple(v: list[Number], what: str, *, count: bool) -> list[Number]:
     return v
 
 
+def _spaced(spacing, triple: list[Number]) -> list[Scalar]:
+    """n values from ``spacing(first, last, n)`` with the ends exactly as written."""
+    a, b, n = float(triple[0]), float(triple[1]), int(triple[2])
+    if n == 1:
+        return [a]
+    out = [float(x) for x in spacing(a, b, n)]
+    out[0], out[-1] = a, b
+    return out
+
+
 class LogSpace(_Section):
     """``{logspace: [first, last, n]}``: n values equally spaced in log, both ends included."""
 
@@ -536,12 +546,7 @@ class LogSpace(_Section):
         return v
 
     def values(self) -> list[Scalar]:
-        a, b, n = float(self.logspace[0]), float(self.logspace[1]), int(self.logspace[2])
-        if n == 1:
-            return [a]
-        out = [float(x) for x in np.geomspace(a, b, n)]
-        out[0], out[-1] = a, b
-        return out
+        return _spaced(np.geomspace, self.logspace)
 
 
 class LinSpace(_Section):
@@ -555,12 +560,7 @@ class LinSpace(_Section):
         return _check_triple(v, "first, last, n", count=True)
 
     def values(self) -> list[Scalar]:
-        a, b, n = float(self.linspace[0]), float(self.linspace[1]), int(self.linspace[2])
-        if n == 1:
-            return [a]
-        out = [float(x) for x in np.linspace(a, b, n)]
-        out[0], out[-1] = a, b
-        return out
+        return _spaced(np.linspace, self.linspace)
 
 
 class RangeSpec(_Section):
