@@ -35,6 +35,16 @@ def xml_properties(aircraft_dir: str | Path = DEFAULT_AIRCRAFT_DIR) -> dict[str,
     return out
 
 
+def vehicle_property_writes(vehicle: Vehicle) -> dict[str, float]:
+    """The aero and autopilot properties the JSBSim plant writes from vehicle.yaml at start-up."""
+    return {
+        "aero/cd0": vehicle.cd0,
+        "aero/k-induced": vehicle.k_induced,
+        "aero/cl-max": vehicle.cl_max,
+        "ap/bank-max-deg": vehicle.bank_max_deg,
+    }
+
+
 def aircraft_properties(
     properties: dict[str, float] | None = None,
     vehicle: Vehicle | None = None,
@@ -43,8 +53,7 @@ def aircraft_properties(
     """The XML values with the plant's vehicle writes and ``properties`` applied on top."""
     v = vehicle if vehicle is not None else load_vehicle()
     out = xml_properties(aircraft_dir)
-    out.update({"aero/cd0": v.cd0, "aero/k-induced": v.k_induced, "aero/cl-max": v.cl_max,
-                "ap/bank-max-deg": v.bank_max_deg})  # fmt: skip
+    out.update(vehicle_property_writes(v))
     out.update({k: float(x) for k, x in (properties or {}).items()})
     return out
 

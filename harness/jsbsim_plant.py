@@ -24,8 +24,9 @@ from pathlib import Path
 import jsbsim
 import numpy as np
 
+from harness.aircraft_params import DEFAULT_AIRCRAFT_DIR, vehicle_property_writes
 from harness.plant import HISTORY_COLUMNS, Array, InitialConditions, Plant, PlantState
-from harness.vehicle import AIRCRAFT_DIR, Vehicle, load_vehicle
+from harness.vehicle import Vehicle, load_vehicle
 from harness.wind import ConstantWind, SinusoidalWind, WindField, sincos_deg
 
 FT = 0.3048  # m per ft
@@ -39,8 +40,6 @@ OMEGA_EARTH = 7.292115e-5  # rad/s
 VARIANTS: dict[str, str] = {"ideal": "scaneagle-ideal", "propeller": "scaneagle-propeller"}
 #: Trim twins (same aircraft, inflated propeller inertia) for variants JSBSim cannot trim.
 TRIM_TWINS: dict[str, str] = {"propeller": "scaneagle-propeller-trim"}
-
-DEFAULT_AIRCRAFT_DIR = AIRCRAFT_DIR / "scaneagle"
 
 
 #: Controls the still-air trim sets and the flown aircraft starts from.
@@ -204,7 +203,7 @@ _WRITE = {
 
 
 class _Flight:
-    __slots__ = ("fdm", "r", "w", "failed", "reason", "e0_thrust", "e0_shaft", "t0", "cmd")
+    __slots__ = ("fdm", "r", "failed", "reason", "e0_thrust", "e0_shaft", "t0", "cmd")
 
     def __init__(self, fdm: jsbsim.FGFDMExec) -> None:
         self.fdm = fdm
@@ -216,7 +215,6 @@ class _Flight:
             if not pm.hasNode(name):
                 raise AircraftLoadError(f"aircraft lacks property {name!r} that the plant needs")
             self.r[k] = pm.get_node(name)
-        self.w = self.r
         self.failed = False
         self.reason = ""
         self.e0_thrust = 0.0
@@ -350,13 +348,7 @@ class JSBSimPlant(Plant):
             raise VehicleMismatchError(
                 f"vehicle.yaml mass_kg {v.mass_kg} is below the XML empty weight {empty_lbs / LBS_PER_KG:.3f} kg"
             )
-        props = {
-            "inertia/pointmass-weight-lbs[0]": payload,
-            "aero/cd0": v.cd0,
-            "aero/k-induced": v.k_induced,
-            "aero/cl-max": v.cl_max,
-            "ap/bank-max-deg": v.bank_max_deg,
-        }
+        props = {"inertia/pointmass-weight-lbs[0]": payload, **vehicle_property_writes(v)}
         if self.variant == "ideal":
             props["propulsion/p-max-w"] = v.p_max_w
         return props
@@ -593,9 +585,9 @@ class JSBSimPlant(Plant):
         h = np.broadcast_to(np.asarray(altitude_m, float), (self._n,))
         for i, f in enumerate(fl):
             f.cmd = (float(v[i]), math.degrees(float(p[i])) % 360.0, float(h[i]))
-            f.w["v_cmd"].set_double_value(f.cmd[0])
-            f.w["psi_cmd"].set_double_value(f.cmd[1])
-            f.w["h_cmd"].set_double_value(f.cmd[2])
+            f.r["v_cmd"].set_double_value(f.cmd[0])
+            f.r["psi_cmd"].set_double_value(f.cmd[1])
+            f.r["h_cmd"].set_double_value(f.cmd[2])
 
     def advance(self, duration_s: float) -> None:
         fl = self._require()
@@ -625,7 +617,7 @@ class JSBSimPlant(Plant):
     def _run_python_wind(self, f: _Flight, m: int) -> None:
         run = f.fdm.run
         lat, lon = f.r["lat"].get_double_value, f.r["lon"].get_double_value
-        set_e, set_n = f.w["ext_e"].set_double_value, f.w["ext_n"].set_double_value
+        set_e, set_n = f.r["ext_e"].set_double_value, f.r["ext_n"].set_double_value
         kx, ky, lat0, lon0 = self.kx, self.ky, self.lat0, self.lon0
         w = self.wind
         if isinstance(w, SinusoidalWind | ConstantWind):
@@ -640,12 +632,13 @@ class JSBSimPlant(Plant):
                 run()
         else:
             t, h = f.r["t"].get_double_value, f.r["h"].get_double_value
+            set_d = f.r["wind_d"].set_double_value
             for _ in range(m):
                 wv = w.velocity(kx * (lon() - lon0), ky * (lat() - lat0), h(), t() - f.t0)
                 set_e(float(wv[0]) / FT)
                 set_n(float(wv[1]) / FT)
                 # vertical wind: JSBSim's wind-down is positive down
-                f.fdm["atmosphere/wind-down-fps"] = -float(wv[2]) / FT
+                set_d(-float(wv[2]) / FT)
                 run()
 
     def _check(self, f: _Flight) -> str:

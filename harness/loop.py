@@ -17,7 +17,7 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from harness.guidance import FirstOrderGuidance, strategy_masks
-from harness.plant import HISTORY_COLUMNS, Array, InitialConditions, Plant
+from harness.plant import HISTORY_COLUMNS, Array, InitialConditions, Plant, PlantState
 from harness.wind import WindField
 
 
@@ -123,16 +123,16 @@ def fly_guided(
     history: list[dict[str, Array]] = []
     sub = _substeps(dt, settings.history_interval_s, plant.step_s)
 
-    def check(t_now: float) -> None:
+    def check(t_now: float) -> PlantState:
+        """Latch the health of every flight at ``t_now``; return the state it was judged on."""
         ok, why = plant.health()
         s = plant.state()
+        energy = plant.thrust_energy_j()
         with np.errstate(invalid="ignore"):
             band = np.abs(s.altitude_m - h0) <= settings.altitude_band_m
-        finite = (
-            np.isfinite(s.airspeed_mps) & np.isfinite(s.altitude_m) & np.isfinite(plant.thrust_energy_j())
-        )
+        finite = np.isfinite(s.airspeed_mps) & np.isfinite(s.altitude_m) & np.isfinite(energy)
         was = alive.copy()
-        e_thrust[was] = plant.thrust_energy_j()[was]
+        e_thrust[was] = energy[was]
         e_shaft[was] = plant.shaft_energy_j()[was]
         flown[was] = t_now
         final_h[was] = s.altitude_m[was]
@@ -147,13 +147,14 @@ def fly_guided(
                 r = f"altitude {s.altitude_m[i] - h0[i]:+.1f} m outside the ±{settings.altitude_band_m:g} m band"
             reason[i] = f"{r} (found at t={t_now:.1f} s)"
         alive[newly] = False
+        return s
 
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         if sub:
             history.append(plant.record())
+        s = plant.state()
         for k in range(settings.updates):
             t_now = k * dt
-            s = plant.state()
             sample = wind.sample(s.x_east_m, s.y_north_m, s.altitude_m, s.t_s)
             if settings.adjust_from == "state":
                 base_v, base_psi = s.airspeed_mps, s.heading_rad
@@ -182,7 +183,7 @@ def fly_guided(
                     history.append(plant.record())
             else:
                 plant.advance(dt)
-            check((k + 1) * dt)
+            s = check((k + 1) * dt)
 
     t_f = settings.updates * dt
     g = settings.gravity_mps2
