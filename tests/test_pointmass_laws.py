@@ -137,11 +137,24 @@ def test_clmin_keeps_the_bank_angle(vehicle, rho):
     assert cl0[0] < 0.7 and cl[0] == pytest.approx(0.7, rel=1e-12)
     assert mu[0] == pytest.approx(mu0[0], rel=1e-12) and mu[0] > 0
     assert dy[2, 0] > 0 and dy[1, 0] > dy0[1, 0]
+    # where the laws ask for more than C_Lmin (slow turns, C_L 0.9-1.3) the limit does not bind:
+    # the same controls and rates as without it
+    v = np.array([22.0, 24.0, 26.0])
+    dy0, p0, cl0, mu0 = _at(_plant(vehicle, rho, n=3), v, 0.0, 0.0, v, 0.3)
+    dy, p, cl, mu = _at(_plant(veh, rho, n=3), v, 0.0, 0.0, v, 0.3)
+    assert np.all(cl0 > 0.8)
+    np.testing.assert_array_equal(cl, cl0)
+    np.testing.assert_array_equal(mu, mu0)
+    np.testing.assert_array_equal(dy, dy0)
 
 
-def test_power_limits_give_way_last(vehicle, rho):
+@pytest.mark.parametrize("p_min_w", [None, 90.0], ids=["paper-pmin-0", "pmin-90W"])
+def test_power_limits_give_way_last(vehicle, rho, p_min_w):
     """(4) Commanded 45 m/s at 30 m/s: P = P_max; commanded 15 m/s: P = P_min; the airspeed rate
-    is then (P̄/V̄ − D̄) instead of the first-order law, the turn and altitude laws still hold."""
+    is then (P̄/V̄ − D̄) instead of the first-order law, the turn and altitude laws still hold.
+    The paper's vehicle has P_min = 0; a hypothetical idle power of 90 W is held too."""
+    if p_min_w is not None:
+        vehicle = dataclasses.replace(vehicle, p_min_w=p_min_w)
     plant = _plant(vehicle, rho, n=2)
     dy, p, cl, mu = _at(plant, 30.0, 0.0, 0.0, np.array([45.0, 15.0]), 0.05)
     pw = p * plant.norm.power_w
@@ -183,7 +196,12 @@ def test_bank_schedule_is_the_stall_protected_limit(vehicle, rho):
     assert lim[0] == 0.0 and 0.0 < lim[1] < vehicle.bank_max_rad - 0.1 and lim[2] == vehicle.bank_max_rad
     assert math.acos(w / (qs[0] * vehicle.cl_max)) > math.radians(25.0)
     np.testing.assert_allclose(mu, lim, rtol=1e-9, atol=1e-15)
-    _plant(vehicle, rho, bank_limit_schedule=(0.8, 0.0))  # no margin is allowed
+    # no margin is allowed; below the speed where q̄ S cl_lim_frac C_Lmax = W no bank at all
+    # (acos(1) = 0 exactly), above it the stall bank itself
+    no_margin = _plant(vehicle, rho, n=2, bank_limit_schedule=(frac, 0.0))
+    dy, p, cl, mu = _at(no_margin, v[:2], 0.0, 0.0, v[:2], 1.5)
+    assert mu[0] == 0.0
+    assert mu[1] == pytest.approx(math.acos(w / (qs[1] * frac * vehicle.cl_max)), rel=1e-9)
     for bad in ((0.0, 0.05), (0.8, -0.01)):
         with pytest.raises(ValueError, match="cl_lim_frac > 0 and margin >= 0"):
             _plant(vehicle, rho, bank_limit_schedule=bad)
@@ -226,13 +244,27 @@ def test_propeller_efficiency_table_is_interpolated_and_held(vehicle, rho):
      (([15.0, 40.0], [0.6, 1.01]), "in \\(0, 1\\]")],
 )  # fmt: skip
 def test_bad_efficiency_table_is_refused(vehicle, rho, table, match):
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(ValueError, match=match) as err:
         _plant(vehicle, rho, propeller_efficiency=table)
+    assert str(err.value) in EFFICIENCY_TABLE_ERRORS  # the whole message, nothing around it
     _plant(vehicle, rho, propeller_efficiency=([15.0, 40.0], [0.6, 1.0]))  # η = 1 is allowed
 
 
+EFFICIENCY_TABLE_ERRORS = (
+    "propeller_efficiency table: expected two equal-length 1-D sequences",
+    "propeller_efficiency table: airspeeds must increase and efficiencies be in (0, 1]",
+)
+
+
+def test_efficiency_table_points_may_be_close(vehicle, rho):
+    """Airspeeds need only increase: points 0.5 m/s apart are a valid table, interpolated."""
+    plant = _plant(vehicle, rho, n=2, propeller_efficiency=([24.0, 24.5, 25.0], [0.6, 0.7, 0.9]))
+    plant.reset(_ic(2, np.array([24.25, 24.75])))
+    np.testing.assert_allclose(plant.record()["prop_efficiency"], [0.65, 0.8], rtol=1e-12)
+
+
 def test_contract_errors(vehicle, rho):
-    with pytest.raises(ValueError, match="step_s must be positive"):
+    with pytest.raises(ValueError, match="^step_s must be positive$"):
         PointMassPlant(1, ConstantWind(0.0), vehicle, rho, 0.0)
     with pytest.raises(ValueError, match="backend must be auto, numpy or compiled, got 'fast'"):
         _plant(vehicle, rho, backend="fast")
@@ -246,6 +278,72 @@ def test_contract_errors(vehicle, rho):
     plant.advance(0.0)
     plant.advance(0.4)
     assert plant.state().t_s == pytest.approx([0.4, 0.4], rel=1e-12)
+
+
+def test_long_advance_tolerates_round_off_relative_to_the_duration(vehicle, rho, v_star):
+    """The whole-steps check is relative to the duration: 800 s of 2 s steps off by 1e-12 of the
+    duration (8e-10 s, round-off of a summed time) is flown (400 steps of level trim), while a
+    tenth of a step off is refused."""
+    plant = PointMassPlant(1, ConstantWind(0.0), vehicle, rho, 2.0, backend="numpy")
+    plant.reset(_ic(1, v_star))
+    plant.advance(800.0 * (1.0 + 1e-12))
+    assert plant.state().t_s[0] == pytest.approx(800.0, rel=1e-12)
+    assert plant.state().x_east_m[0] == pytest.approx(0.0, abs=1e-6)
+    assert plant.state().y_north_m[0] == pytest.approx(v_star * 800.0, rel=1e-9)
+    with pytest.raises(ValueError, match="not a whole number of 2.0 s steps"):
+        plant.advance(800.2)
+
+
+def test_characteristic_speed_sets_the_normalization_not_the_flight(vehicle, rho):
+    """V_n = 20 m/s instead of V*: the plant normalizes with 20 m/s, and a turning, accelerating
+    flight in the sinusoidal wind is the same in SI (to round-off)."""
+    out = []
+    for vn in (None, 20.0):
+        p = _plant(vehicle, rho, WIND, 2, characteristic_speed_mps=vn)
+        p.reset(_ic(2, np.array([24.0, 28.0]), np.array([0.2, -2.0]), 30.0, -40.0))
+        p.command(np.array([27.0, 25.0]), np.array([0.9, -2.6]), 0.0)
+        p.advance(6.0)
+        s = p.state()
+        out.append((p.norm.v_n_mps, np.stack([s.x_east_m, s.y_north_m, s.airspeed_mps, s.heading_rad]),
+                    p.thrust_energy_j()))  # fmt: skip
+    assert out[0][0] == pytest.approx(vehicle.endurance_speed_mps(rho), rel=1e-12) and out[1][0] == 20.0
+    np.testing.assert_allclose(out[1][1], out[0][1], rtol=1e-9)
+    np.testing.assert_allclose(out[1][2], out[0][2], rtol=1e-9)
+
+
+def test_state_in_an_unsteady_general_field_banks_as_the_record(vehicle, rho):
+    """state() evaluates the laws at the plant's time: in a field varying with t (∂W/∂t enters
+    the bank through the wind-rate terms) its bank is the record's."""
+    from tests.test_pointmass import LinearWind
+
+    plant = _plant(vehicle, rho, LinearWind(), 2)
+    plant.reset(_ic(2, 25.0, np.array([0.4, -1.0]), np.array([30.0, -20.0]), np.array([10.0, 40.0]), 200.0))
+    plant.command(25.0, np.array([0.6, -1.2]), 200.0)
+    plant.advance(2.0)
+    s, rec = plant.state(), plant.record()
+    assert s.t_s == pytest.approx([2.0, 2.0], rel=1e-12)
+    np.testing.assert_allclose(np.degrees(s.bank_rad), rec["bank_deg"], rtol=1e-12)
+    assert np.all(np.abs(s.bank_rad) > 1e-3)
+
+
+def test_auto_falls_back_to_numpy_without_the_kernel(vehicle, rho, monkeypatch):
+    """Without numba (the kernel module cannot be imported) ``auto`` flies the numpy model and
+    ``compiled`` fails with the ImportError."""
+    import sys
+
+    import harness.plants.pointmass as pkg
+
+    ref = _plant(vehicle, rho, WIND, 2)
+    monkeypatch.delattr(pkg, "kernel", raising=False)
+    monkeypatch.setitem(sys.modules, "harness.plants.pointmass.kernel", None)
+    with pytest.raises(ImportError):
+        _plant(vehicle, rho, WIND, 2, backend="compiled")
+    auto = _plant(vehicle, rho, WIND, 2, backend="auto")
+    for p in (auto, ref):
+        p.reset(_ic(2, 23.0, np.array([0.0, 1.0])))
+        p.command(25.0, np.array([1.5, -0.5]), 0.0)
+        p.advance(2.0)
+    np.testing.assert_array_equal(auto._y, ref._y)
 
 
 def test_health_names_what_went_wrong(vehicle, rho):
