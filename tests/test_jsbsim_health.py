@@ -125,3 +125,34 @@ def test_position_is_the_tangent_plane_of_the_start(plant):
         assert p.shaft_energy_j()[0] == pytest.approx(p.thrust_energy_j()[0], rel=1e-12)
     finally:
         p.close()
+
+
+def test_no_budget_unless_asked(plant):
+    """The shipped aircraft integrates the budget every frame, but a plant built without
+    ``energy_budget=True`` reports none."""
+    assert "b_drag" in plant._flights[0].r
+    assert plant.energy_budget_j() is None
+
+
+def test_budget_closes_on_a_climb_in_the_rotating_earths_gravity():
+    """Still air, 60 m of climb commanded and flown in 24 s: the terms sum to the thrust energy
+    to 1e-4 of it (measured 1.2e-5; the still-air bound of tests/test_energy_budget.py). The
+    potential energy is m g_eff Δh with g_eff = JSBSim's gravitation minus the vertical
+    centrifugal part of the Earth's rotation Ω²(R + h)cos²φ (0.022 m/s² at 37° N, 2e-3 of g):
+    left out, doubled, or with cos φ to the 3rd power, the identity misses by 2.4e-4 to 2.4e-3 of
+    the thrust energy here."""
+    p = JSBSimPlant(1, ConstantWind(0.0), energy_budget=True)
+    try:
+        p.reset(InitialConditions.broadcast(1, x_east_m=0.0, y_north_m=0.0, altitude_m=H0, airspeed_mps=24.0,
+                                            heading_rad=0.3))  # fmt: skip
+        p.command(24.0, 0.3, H0 + 60.0)
+        p.advance(24.0)
+        b = p.energy_budget_j()
+        climb = p.state().altitude_m[0] - H0
+    finally:
+        p.close()
+    assert b is not None and climb > 40.0
+    # the climb is in the budget: m g Δh to 2e-3 (g_eff is 0.08 % below g₀ there)
+    assert b["potential_energy"][0] == pytest.approx(load_vehicle().mass_kg * 9.80665 * climb, rel=2e-3)
+    residual = b["thrust"][0] - sum(b[k][0] for k in b if k != "thrust")
+    assert abs(residual) < 1e-4 * b["thrust"][0], (residual, b["thrust"][0], climb)
