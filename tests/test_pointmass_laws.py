@@ -326,6 +326,18 @@ def test_state_in_an_unsteady_general_field_banks_as_the_record(vehicle, rho):
     assert np.all(np.abs(s.bank_rad) > 1e-3)
 
 
+def test_numpy_backend_is_the_rk4_reference_in_the_papers_wind(vehicle, rho):
+    """``backend="numpy"`` in the sinusoidal family (which the kernel could fly) integrates with
+    the numpy RK4 itself: one step of ``advance`` is bitwise one ``_rk4`` step of the laws (the
+    compiled kernel agrees only to round-off)."""
+    plant = _plant(vehicle, rho, WIND, 2, backend="numpy")
+    plant.reset(_ic(2, 23.0, np.array([0.0, 1.0])))
+    plant.command(25.0, np.array([1.5, -0.5]), 0.0)
+    y0 = plant._y.copy()
+    plant.advance(0.2)
+    np.testing.assert_array_equal(plant._y, plant._rk4(y0, 0.0, plant._h))
+
+
 def test_auto_falls_back_to_numpy_without_the_kernel(vehicle, rho, monkeypatch):
     """Without numba (the kernel module cannot be imported) ``auto`` flies the numpy model and
     ``compiled`` fails with the ImportError."""
