@@ -16,6 +16,7 @@ from collections.abc import Hashable, Iterable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
+import matplotlib
 import numpy as np
 import numpy.typing as npt
 import pandas as pd
@@ -134,6 +135,21 @@ def _new_grid(nrows: int, ncols: int, w: float, h: float, top_in: float, bottom_
     fig.subplots_adjust(left=0.75 / w, right=1.0 - 0.15 / w, bottom=bottom_in / h, top=1.0 - top_in / h,
                         wspace=0.25 / (w / ncols), hspace=0.35 / max(row_in - 0.35, 0.5))  # fmt: skip
     return fig, fig.subplots(nrows, ncols, squeeze=False, sharex=True, sharey=True)
+
+
+SECONDARY_TICK_PT, SECONDARY_LABEL_PT = 7, 8  # the wavelength axis above a wavenumber panel
+
+
+def _title_pad_pt(secondary_tick_pt: float | None) -> float:
+    """Gap (points) between a panel's top and its title: matplotlib's title pad, plus, above a
+    secondary x axis on top, that axis's ticks, tick labels (``secondary_tick_pt``) and label."""
+    rc = matplotlib.rcParams
+    pad = float(rc["axes.titlepad"])
+    if secondary_tick_pt is not None:
+        line = 1.2  # text height per point of font size (ascent + descent of DejaVu Sans)
+        pad += float(rc["xtick.major.size"]) + float(rc["xtick.major.pad"]) + line * secondary_tick_pt
+        pad += float(rc["axes.labelpad"]) + line * SECONDARY_LABEL_PT
+    return pad
 
 
 def _save(fig: Figure, target: Path, dpi: int = REPORT_DPI) -> Path:
@@ -274,8 +290,10 @@ def _plot_path(summary: pd.DataFrame, sweep_paths: list[str], path: str, target:
         title = ", ".join(f"{p} = {_fmt(v)}" for p, v in combo.items())
         if failed:
             title += f"{'  ' if title else ''}({failed} failed flights)"
-        if title:
-            ax.set_title(title, fontsize=9)
+        # a fixed title offset: matplotlib's automatic one measures every tick label of the panel
+        # and its twins at each draw (a third of these figures' cost)
+        sec_axis = path.endswith("wavenumber_rad_per_m") and positive and k < ncols
+        ax.set_title(title, fontsize=9, y=1.0, pad=_title_pad_pt(SECONDARY_TICK_PT if sec_axis else None))
         if log_x:
             ax.set_xscale("log")
             ax.xaxis.set_minor_formatter(NullFormatter())
@@ -283,10 +301,10 @@ def _plot_path(summary: pd.DataFrame, sweep_paths: list[str], path: str, target:
                 ax.set_xticks(sorted(values), [_fmt(v) for v in sorted(values)])
         if categories:
             ax.set_xticks(range(len(values)), [_fmt(v) for v in values])
-        if path.endswith("wavenumber_rad_per_m") and positive and k < ncols:
+        if sec_axis:
             sec = ax.secondary_xaxis("top", functions=(_wavelength, _wavelength))
-            sec.set_xlabel("wavelength 2π/ω [m]", fontsize=8)
-            sec.tick_params(labelsize=7)
+            sec.set_xlabel("wavelength 2π/ω [m]", fontsize=SECONDARY_LABEL_PT)
+            sec.tick_params(labelsize=SECONDARY_TICK_PT)
     _hide_unused(axes, n)
     for ax in axes[-1]:
         ax.set_xlabel(axis_label(path))

@@ -347,10 +347,12 @@ class FlightBatch:
             history_interval_s=(1.0 / float(e0.history.rate_hz)) if e0.history.enabled else None,
             gravity_mps2=g,
         )
-        if all(e.wind == e0.wind for e in exps):
+        flown = dict.fromkeys(task.point_of_flight)  # the task's distinct sweep points, each compared and built once
+        if all(task.experiments[p].wind == e0.wind for p in flown):
             wind = wind_field(e0.wind)  # one object (a turbulence box is generated once)
         else:
-            wind = stack_winds([wind_field(e.wind) for e in exps])
+            field_of = {p: wind_field(task.experiments[p].wind) for p in flown}
+            wind = stack_winds([field_of[p] for p in task.point_of_flight])
         sensors = None
         if e0.guidance.sensing == "estimated":
             sensors = (SensorModels(**cast(dict[str, Any], e0.sensors.values())),  # its "seed" is an int

@@ -188,7 +188,11 @@ def write_json(target: Path, data: Any) -> None:
 
 
 def write_parquet(target: Path, df: pd.DataFrame) -> None:
-    write_atomic(target, lambda p: df.to_parquet(p, index=False))
+    """``df`` as Parquet (no index), atomically. Dictionary encoding for the columns that are not
+    floating point only: for measured floats (nearly all distinct) building the dictionary costs
+    about half of the write and gains a few per cent of size (values are stored exactly either way)."""
+    coded = [str(c) for c in df.columns if df[c].dtype.kind != "f"]
+    write_atomic(target, lambda p: df.to_parquet(p, index=False, use_dictionary=coded))
 
 
 # ------------------------------------------------------------------------------ fingerprints
