@@ -297,8 +297,8 @@ def _plot_path(summary: pd.DataFrame, sweep_paths: list[str], path: str, target:
         if log_x:
             ax.set_xscale("log")
             ax.xaxis.set_minor_formatter(NullFormatter())
-            if len(values) <= 8:
-                ax.set_xticks(sorted(values), [_fmt(v) for v in sorted(values)])
+        if numeric and not categories and len(values) <= 8:  # ticks at the swept values
+            ax.set_xticks(sorted(values), [_fmt(v) for v in sorted(values)])
         if categories:
             ax.set_xticks(range(len(values)), [_fmt(v) for v in values])
         if sec_axis:
