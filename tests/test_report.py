@@ -549,3 +549,41 @@ def test_trait_budget_adds_up_to_the_traits_benefit_change(run_dir):
     for (trait, sp, st), total in sums.items():
         r = at[(at.trait == trait) & (at.sweep_point == sp) & (at.strategy == st)]
         assert total == pytest.approx(float(r.delta_pts.iloc[0]), abs=1e-9)
+
+
+def test_run_figure_titles_clear_the_wavelength_axis_and_ticks_sit_at_swept_values(tmp_path, monkeypatch):
+    """The run's benefit figures place panel titles at a fixed offset (not matplotlib's automatic
+    placement, which measured every tick label at each draw): each title stays above its panel,
+    and above the wavelength axis and its label on the first row of a wavenumber figure. A linear
+    axis with few swept values has its ticks at those values."""
+    from harness.report import figures as rf
+
+    drawn = {}
+    save = rf._save
+
+    def keep(fig, target, dpi=rf.REPORT_DPI):
+        drawn[target.name] = fig
+        return save(fig, target, dpi)
+
+    monkeypatch.setattr(rf, "_save", keep)
+    ks, amps = np.geomspace(3e-4, 6.3e-2, 6), [0.1, 0.25, 0.5]
+    rows = [{"model": "pointmass", "variant": "paper", "strategy": s, "wind.wavenumber_rad_per_m": k,
+             "wind.amplitude": a, "benefit_pct": 100 * a * np.sin(k * 100) * (i + 1), "n_failed": 0,
+             "energy_corrected_benefit_pct": 90 * a * np.sin(k * 100) * (i + 1)}
+            for i, s in enumerate(("reference", "airspeed", "heading", "both")) for k in ks for a in amps]  # fmt: skip
+    paths = ["wind.wavenumber_rad_per_m", "wind.amplitude"]
+    written = rf.plot_benefit(pd.DataFrame(rows), paths, tmp_path)
+    assert [p.name for p in written] == [rf.figure_name(p) for p in paths] and all(p.is_file() for p in written)
+    for name, fig in drawn.items():
+        renderer = fig.canvas.get_renderer()
+        panels = [ax for ax in fig.axes if ax.get_visible() and ax.get_title()]
+        assert panels, name
+        for ax in panels:
+            title = ax.title.get_window_extent(renderer)
+            assert title.y0 >= ax.get_window_extent(renderer).y1, (name, ax.get_title())
+            for sec in ax.child_axes:  # the wavelength axis: ticks, tick labels and its label
+                assert sec.get_xlabel().startswith("wavelength")
+                assert title.y0 >= sec.xaxis.get_tightbbox(renderer).y1 - 0.5, (name, ax.get_title())
+        if name == rf.figure_name("wind.amplitude"):
+            assert [float(t) for t in panels[0].get_xticks()] == amps
+    assert sum(len(ax.child_axes) for ax in drawn[rf.figure_name(paths[0])].axes) == 2  # first row of 2 columns

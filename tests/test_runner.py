@@ -321,3 +321,52 @@ def test_interrupted_run_keeps_parts_and_resumes_identically(serial, tmp_path, s
     got = run_plan(base, flights, workers=1, out_dir=out, resume=True)
     assert got.attrs["flights_resumed"] >= 3 * 4 and got.attrs["flights_flown"] > 0
     assert_same(ref, got)
+
+
+def test_parquet_parts_exact_and_dictionary_coded_only_where_not_float(tmp_path):
+    """rundir.write_parquet: every value back bitwise (NaN, -0.0, strings, bools, ints), and the
+    dictionary encoding (half the write time of the guidance log for measured floats) used for
+    the columns that are not floating point only."""
+    import numpy as np
+    import pyarrow.parquet as pq
+
+    from harness.study.rundir import write_parquet
+
+    rng = np.random.default_rng(1)
+    df = pd.DataFrame({"flight_id": np.arange(500, dtype=np.int64), "t_s": np.repeat([0.0, 10.0], 250),
+                       "power_w": rng.normal(60.0, 5.0, 500), "status": ["ok", "failed"] * 250,
+                       "guarded": np.arange(500) % 3 == 0})  # fmt: skip
+    df.loc[3, "power_w"], df.loc[4, "power_w"] = np.nan, -0.0
+    target = tmp_path / "part.parquet"
+    write_parquet(target, df)
+    got = pd.read_parquet(target)
+    for c in df.columns:
+        a, b = df[c].to_numpy(), got[c].to_numpy()
+        if a.dtype.kind == "f":
+            assert np.array_equal(a.view(np.int64), b.view(np.int64)), c
+        else:
+            assert a.tolist() == b.tolist(), c
+    meta = pq.ParquetFile(target).metadata.row_group(0)
+    coded = {meta.column(i).path_in_schema: "RLE_DICTIONARY" in meta.column(i).encodings for i in range(meta.num_columns)}
+    # (Parquet has no dictionary for booleans)
+    assert coded == {"flight_id": True, "t_s": False, "power_w": False, "status": True, "guarded": False}
+    assert not list(tmp_path.glob(".*tmp*"))  # atomic: no temporary left
+
+
+def test_a_batch_of_several_sweep_points_flies_each_flights_own_wind():
+    """FlightBatch.from_task builds one wind field per sweep point of the task and gives every
+    flight its own point's parameters (a batch of 3 wavenumbers x 2 amplitudes)."""
+    import numpy as np
+
+    from harness.study.plan import FlightBatch
+
+    exp = small({"wind.wavenumber_rad_per_m": [1e-3, 2e-3, 4e-3], "wind.amplitude": [0.1, 0.3]})
+    flights = expand_flights(exp)
+    (task,) = plan_tasks(exp, flights)
+    assert len(task.experiments) == 6
+    p = FlightBatch.from_task(task).wind.sinusoid()
+    assert p is not None
+    rows = flights.set_index("flight_id").loc[list(task.flight_ids)]
+    np.testing.assert_array_equal(np.broadcast_to(p.wavenumber_rad_per_m, (task.n,)), rows["wind.wavenumber_rad_per_m"])
+    np.testing.assert_array_equal(np.broadcast_to(p.amplitude_x, (task.n,)), rows["wind.amplitude"])
+    np.testing.assert_array_equal(np.broadcast_to(p.amplitude_y, (task.n,)), rows["wind.amplitude"])

@@ -196,3 +196,24 @@ def test_sincos_deg_exact_at_quadrants_and_ordinary_elsewhere():
         assert sincos_deg(float(a)) == (math.sin(math.radians(a)), math.cos(math.radians(a)))
     s, c = sincos_deg(np.array([90, 180, 30]))  # integer input
     assert s.dtype == float and s.tolist()[:2] == [1.0, 0.0] and c.tolist()[:2] == [0.0, -1.0]
+
+
+def test_sinusoidal_sample_is_its_velocity_jacobian_and_time_derivative():
+    """SinusoidalWind.sample (the loop's one call per update, magnitude evaluated once) gives
+    bitwise what velocity, jacobian and time_derivative give one by one, per-flight parameters
+    included, and its Jacobian is the field's derivative (central differences)."""
+    rng = np.random.default_rng(3)
+    n = 7
+    w = SinusoidalWind(mean_speed_mps=rng.uniform(5, 12, n), direction_deg=rng.uniform(0, 360, n),
+                       amplitude_x=rng.uniform(0, 0.5, n), amplitude_y=0.2,
+                       wavenumber_rad_per_m=rng.uniform(1e-3, 1e-2, n))  # fmt: skip
+    x, y, h, t = rng.uniform(-2e3, 2e3, n), rng.uniform(-2e3, 2e3, n), np.full(n, 100.0), 0.0
+    s = w.sample(x, y, h, t)
+    for got, want in ((s.velocity, w.velocity(x, y, h, t)), (s.jacobian, w.jacobian(x, y, h, t)),
+                      (s.time_derivative, w.time_derivative(x, y, h, t))):  # fmt: skip
+        assert got.shape == want.shape and np.array_equal(got.view(np.int64), want.view(np.int64))
+    d = 1e-3
+    num = np.stack([(w.velocity(x + d * (j == 0), y + d * (j == 1), h, t) - w.velocity(x - d * (j == 0), y - d * (j == 1), h, t))
+                    / (2 * d) for j in range(2)], axis=-1)  # fmt: skip
+    np.testing.assert_allclose(s.jacobian[..., :, :2], num, rtol=1e-6, atol=1e-12)
+    assert np.all(s.jacobian[..., 2, :] == 0.0) and np.all(s.jacobian[..., :, 2] == 0.0)

@@ -341,4 +341,4 @@ def _stack(rows: list[dict[str, Array]], columns: tuple[str, ...] | None = None)
     data = {"flight": np.tile(np.arange(n), len(rows))}
     for c in cols:
         data[c] = np.concatenate([np.broadcast_to(r[c], (n,)) for r in rows])
-    return pd.DataFrame(data)
+    return pd.DataFrame(data, copy=False)  # the columns are fresh arrays: no second copy

@@ -87,7 +87,7 @@ def execute_task(task: Task) -> TaskResult:
     if res.history is not None:
         history = res.history.copy()
         history.insert(0, "flight_id", ids[history.pop("flight").to_numpy()])
-    upd = res.updates.copy()
+    upd = res.updates  # this task's own frame: renumbered in place
     upd.insert(0, "flight_id", ids[upd.pop("flight").to_numpy()])
     budget = res.budget_frame()
     if budget is not None:
