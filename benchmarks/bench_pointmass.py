@@ -16,7 +16,23 @@ to trust on a busy machine, unlike the times):
   * the summary table (:func:`harness.report.summary.summarize`) of the study's 22 464 flights:
     the numpy-array path against the pandas-groups path (bitwise equal, checked).
 
+The end to end run (``--end-to-end``): ``harness run experiments/paper-benefit-vs-frequency.yaml
+--workers 1`` with every output and the report, in a child process pinned to one core, its CPU
+time (user + sys) split into stages (imports; batches; flights, of which the compiled kernel with
+numba's cache load; Parquet writes; summary; run figures; report; the rest: planning, manifest,
+merge), as a ratio to the bare flights of the same study flown here (one compiled batch, no run
+directory): the baseline in the same run. Issue 11's target, 6 s end to end against ~4 s of
+flights on the idle Xeon, is a ratio of about 1.5. Its levers, each as a same-run ratio:
+  * Parquet: the guidance log of one task (3744 flights x 50 updates) written by
+    :func:`harness.study.rundir.write_parquet` against pandas' defaults (dictionary encoding of
+    every column);
+  * run figures: :func:`harness.report.figures.plot_benefit` against the same figures with
+    matplotlib's automatic title placement (``set_title`` without a position);
+  * wind sample: :meth:`SinusoidalWind.sample` against the generic
+    :meth:`WindField.sample` (velocity and Jacobian evaluated separately), 3744 flights.
+
     python benchmarks/bench_pointmass.py [--baseline-points N] [--levers] [--budget-points N]
+    python benchmarks/bench_pointmass.py --end-to-end [--cpu N]
 
 By default the baseline flies every sweep point; ``--baseline-points N`` flies N of them and
 scales (the rate per flight-step is independent of the point).
@@ -25,13 +41,20 @@ scales (the rate per flight-step is independent of the point).
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from _load import load_note  # noqa: E402
 
 from harness.environment.atmosphere import isa_density
 from harness.environment.wind import SinusoidalWind
@@ -129,6 +152,170 @@ def cold_compile_s() -> float:
     return float(out.stdout.split()[-1])
 
 
+EXPERIMENT = Path(__file__).resolve().parents[1] / "experiments" / "paper-benefit-vs-frequency.yaml"
+
+# Run in the child: the stages' CPU seconds (time.process_time) by wrapping the functions that do
+# them; everything the run imports is imported first, so that the stages hold no import.
+_STAGED_RUN = r"""
+import json, os, sys, time
+t0 = time.process_time()
+import pyarrow.parquet
+import harness.cli as cli
+import harness.study.runner, harness.study.plan, harness.study.rundir, harness.study.executors
+import harness.study.progress, harness.report.figures, harness.report.summary, harness.report.build
+import harness.plants.pointmass.kernel, harness.plants.pointmass.model
+t_imports = time.process_time() - t0
+stages = {}
+def wrap(mod, attr, label):
+    f = getattr(mod, attr)
+    def timed(*a, **k):
+        t = time.process_time()
+        try:
+            return f(*a, **k)
+        finally:
+            stages[label] = stages.get(label, 0.0) + time.process_time() - t
+    setattr(mod, attr, timed)
+m = sys.modules
+wrap(m["harness.study.plan"].FlightBatch, "from_task", "batches")
+m["harness.study.plan"].FlightBatch.from_task = classmethod(m["harness.study.plan"].FlightBatch.from_task.__func__)     if hasattr(m["harness.study.plan"].FlightBatch.from_task, "__func__") else m["harness.study.plan"].FlightBatch.from_task
+wrap(m["harness.study.runner"], "fly_guided", "flights")
+wrap(m["harness.plants.pointmass.kernel"], "advance_wind_field", "kernel")
+wrap(m["harness.study.rundir"], "write_parquet", "parquet")
+wrap(m["harness.report.summary"], "summarize", "summary")
+wrap(m["harness.report.figures"], "plot_benefit", "run figures")
+wrap(m["harness.report.build"], "build_report", "report")
+code = cli.main(sys.argv[1:])
+stages["total"] = time.process_time() - t0
+stages["imports"] = t_imports
+with open(os.environ["HARNESS_BENCH_STAGES"], "w") as f:
+    json.dump(stages, f)
+sys.exit(code)
+"""
+
+
+def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
+    """The end-to-end run against the bare flights (see the module docstring)."""
+    import resource
+
+    points = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS]
+    a = np.array([p[0] for p in points])
+    w = np.array([p[1] for p in points])
+    allowed = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+    core = cpu if cpu is not None else (allowed[-1] if allowed else None)
+    if core is not None:  # the baseline and the levers on the run's core too
+        os.sched_setaffinity(0, {core})
+    fly(0.25, 1e-3, "compiled", vehicle, rho, v_star)  # cache load
+    t0 = time.process_time()
+    fly(a, w, "compiled", vehicle, rho, v_star)
+    t_flights = time.process_time() - t0
+    with tempfile.TemporaryDirectory() as d:
+        stages_file = os.path.join(d, "stages.json")
+        env = {**os.environ, "HARNESS_BENCH_STAGES": stages_file}
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        subprocess.run(
+            [sys.executable, "-c", _STAGED_RUN, "run", str(EXPERIMENT), "--out", os.path.join(d, "run"),
+             "--workers", "1", "--no-progress"],
+            env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            preexec_fn=(lambda: os.sched_setaffinity(0, {core})) if core is not None else None,
+        )  # fmt: skip
+        wall = time.perf_counter() - t0
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        with open(stages_file) as f:
+            st = json.load(f)
+    cpu_s = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    print(f"end to end, harness run --workers 1 on core {core}: CPU {cpu_s:.2f} s (user + sys), wall {wall:.2f} s")
+    print(f"bare flights of the same study here (one compiled batch): CPU {t_flights:.2f} s")
+    print(f"end to end / bare flights: {cpu_s / t_flights:.2f}  (issue 11's 6 s against ~4 s of flights: ~1.5)")
+    total = st["total"]
+    rows = [("imports", st["imports"]), ("batches", st.get("batches", 0.0)),
+            ("flights (loop + kernel)", st.get("flights", 0.0)), ("  of which the kernel", st.get("kernel", 0.0)),
+            ("Parquet writes", st.get("parquet", 0.0)), ("summary", st.get("summary", 0.0)),
+            ("run figures", st.get("run figures", 0.0)), ("report", st.get("report", 0.0))]  # fmt: skip
+    named = sum(v for k, v in rows if not k.startswith(" "))
+    rows.append(("the rest (planning, manifest, merge, CSV)", total - named))
+    print(f"stages, CPU s of the child's {total:.2f} s (process time) and share:")
+    for k, v in rows:
+        print(f"  {k:42s} {v:6.2f}  {100 * v / total:5.1f} %")
+    print("levers (same-run ratios, new / old):")
+    _lever_ratios(vehicle, rho, v_star)
+
+
+def _lever_ratios(vehicle, rho, v_star) -> None:
+    import pandas as pd
+    from matplotlib.axes import Axes
+
+    from harness.environment.wind import WindField
+    from harness.report import figures as rf
+    from harness.report.summary import summarize
+    from harness.study.rundir import write_parquet
+
+    def ab(new, old, reps=5):
+        """min CPU time of ``new`` / of ``old``, the two called in turn (a busy machine's drift
+        falls on both)."""
+        t = {new: [], old: []}
+        for _ in range(reps):
+            for fn in (new, old):
+                t0 = time.process_time()
+                fn()
+                t[fn].append(time.process_time() - t0)
+        return min(t[new]) / min(t[old])
+
+    # one task's guidance log: 13 sweep points x 288 flights x 50 updates
+    sel = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS][:13]
+    res = fly(np.array([p[0] for p in sel]), np.array([p[1] for p in sel]), "compiled", vehicle, rho, v_star,
+              frame=True)  # fmt: skip
+    upd = res.updates
+    with tempfile.TemporaryDirectory() as d:
+        target = Path(d) / "u.parquet"
+        old_target = Path(d) / "u-defaults.parquet"
+        ratio = ab(lambda: write_parquet(target, upd), lambda: upd.to_parquet(old_target, index=False))
+        size = target.stat().st_size / old_target.stat().st_size
+        same = pd.read_parquet(target).equals(pd.read_parquet(old_target))
+        print(f"  Parquet, guidance log of {len(upd)} rows: {ratio:.2f} of the time, {size:.3f} of the size "
+              f"(read back equal: {same})")  # fmt: skip
+
+        # the run figures of the study's summary (powers from the compiled batch above, all points)
+        pts = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS]
+        p = fly(np.array([q[0] for q in pts]), np.array([q[1] for q in pts]), "compiled", vehicle, rho, v_star)
+        n_per = len(STRATEGIES) * len(HEADINGS)
+        flights = pd.DataFrame({
+            "flight_id": np.arange(len(p)), "model": "pointmass", "variant": "paper",
+            "sweep_point": np.repeat(np.arange(len(pts)), n_per),
+            "wind.wavenumber_rad_per_m": np.repeat([q[1] for q in pts], n_per),
+            "wind.amplitude": np.repeat([q[0] for q in pts], n_per),
+            "strategy": np.tile(np.repeat(np.array(STRATEGIES), len(HEADINGS)), len(pts)),
+            "initial_heading_deg": np.tile(HEADINGS, len(p) // len(HEADINGS)),
+            "mean_power_w": p, "energy_corrected_mean_power_w": p, "shaft_mean_power_w": p,
+            "status": np.where(np.isfinite(p), "ok", "failed"), "reason": "",
+        })  # fmt: skip
+        paths = ["wind.wavenumber_rad_per_m", "wind.amplitude"]
+        summary = summarize(flights, paths)
+        rf.plot_benefit(summary, paths, d)  # fonts and caches warm
+        set_title = Axes.set_title
+
+        def automatic(self, label, fontdict=None, loc=None, pad=None, *, y=None, **kw):
+            return set_title(self, label, fontdict, loc, **kw)  # matplotlib places the title
+
+        def plot_automatic():
+            Axes.set_title = automatic  # type: ignore[method-assign]
+            try:
+                rf.plot_benefit(summary, paths, d)
+            finally:
+                Axes.set_title = set_title  # type: ignore[method-assign]
+
+        ratio = ab(lambda: rf.plot_benefit(summary, paths, d), plot_automatic)
+        print(f"  run figures, fixed title offsets / automatic placement: {ratio:.2f}")
+
+    n = 3744  # one task's flights, each with its sweep point's wavenumber
+    rng = np.random.default_rng(0)
+    wind = SinusoidalWind(9.5, 90.0, 0.25, 0.25, np.repeat(WAVENUMBERS[:13], 288))
+    x, y, h = rng.uniform(-5e3, 5e3, n), rng.uniform(-5e3, 5e3, n), np.zeros(n)
+    ratio = ab(lambda: [wind.sample(x, y, h, 0.0) for _ in range(50)],
+               lambda: [WindField.sample(wind, x, y, h, 0.0) for _ in range(50)])  # fmt: skip
+    print(f"  wind sample at {n} aircraft, once for velocity and Jacobian / separately: {ratio:.2f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
@@ -136,11 +323,18 @@ def main() -> None:
     )
     ap.add_argument("--levers", action="store_true", help="also measure the issue-11 levers (ratios)")
     ap.add_argument("--budget-points", type=int, default=6, help="sweep points of the budget lever (default 6)")
+    ap.add_argument("--end-to-end", action="store_true", help="harness run of the study end to end on one core, "
+                    "its stages and levers, against the bare flights (ratios)")  # fmt: skip
+    ap.add_argument("--cpu", type=int, default=None, help="core of the end-to-end run (default: the last allowed)")
     args = ap.parse_args()
-    print(f"load average: {os.getloadavg()[0]:.2f} (trust ratios, not times, from a busy machine)")
+    print(load_note())
     vehicle = load_vehicle()
     rho = isa_density(0.0)
     v_star = vehicle.endurance_speed_mps(rho)
+    if args.end_to_end:
+        end_to_end(args.cpu, vehicle, rho, v_star)
+        print(load_note(final=True))
+        return
     points = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS]
     flight_steps = len(points) * len(STRATEGIES) * len(HEADINGS) * UPDATES * STEPS
 
