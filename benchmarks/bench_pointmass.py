@@ -56,6 +56,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from _load import load_note  # noqa: E402
 
+import harness  # noqa: E402
 from harness.environment.atmosphere import isa_density
 from harness.environment.wind import SinusoidalWind
 from harness.flight.loop import LoopSettings, fly_guided
@@ -210,13 +211,16 @@ def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
     t_flights = time.process_time() - t0
     with tempfile.TemporaryDirectory() as d:
         stages_file = os.path.join(d, "stages.json")
-        env = {**os.environ, "HARNESS_BENCH_STAGES": stages_file}
+        # the child imports the harness this process imports (not one found from its working directory)
+        tree = str(Path(harness.__file__).resolve().parents[1])
+        path = os.pathsep.join([tree, *filter(None, [os.environ.get("PYTHONPATH")])])
+        env = {**os.environ, "HARNESS_BENCH_STAGES": stages_file, "PYTHONPATH": path}
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         subprocess.run(
             [sys.executable, "-c", _STAGED_RUN, "run", str(EXPERIMENT), "--out", os.path.join(d, "run"),
              "--workers", "1", "--no-progress"],
-            env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            env=env, cwd=d, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
             preexec_fn=(lambda: os.sched_setaffinity(0, {core})) if core is not None else None,
         )  # fmt: skip
         wall = time.perf_counter() - t0
@@ -228,6 +232,8 @@ def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
     print(f"bare flights of the same study here (one compiled batch): CPU {t_flights:.2f} s")
     print(f"end to end / bare flights: {cpu_s / t_flights:.2f}  (issue 11's 6 s against ~4 s of flights: ~1.5)")
     total = st["total"]
+    beyond = (total - st["flights"]) / st["flights"]
+    print(f"beyond the flights / the flights, both in the child: {beyond:.2f}  (the target: ~0.5)")
     rows = [("imports", st["imports"]), ("batches", st.get("batches", 0.0)),
             ("flights (loop + kernel)", st.get("flights", 0.0)), ("  of which the kernel", st.get("kernel", 0.0)),
             ("Parquet writes", st.get("parquet", 0.0)), ("summary", st.get("summary", 0.0)),
