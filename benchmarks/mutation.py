@@ -64,7 +64,10 @@ MODULES: dict[str, tuple[str, list[str]]] = {
         ["tests/test_flight_ledger.py", "tests/test_guidance.py", PA + "test_runner_steps_are_downhill_with_eta",
          PA + "test_energy_corrected_power_is_the_budget",
          "tests/test_sensing.py::test_ideal_sensors_in_still_air_give_exactly_the_perfect_measurement_results",
-         "tests/test_sensing.py::test_gps_latency_and_pitot_lag_on_an_accelerating_flight"],
+         "tests/test_sensing.py::test_gps_latency_and_pitot_lag_on_an_accelerating_flight",
+         "tests/test_sensing.py::test_the_law_adjusts_from_the_measured_heading",
+         "tests/test_sensing.py::test_ideal_sensors_in_a_gradient_field_give_the_law_estimates_not_the_truth",
+         "tests/test_sensing.py::test_the_loop_gives_the_law_the_measurements_and_ticks_the_sensors_once_a_period"],
     ),  # fmt: skip
     "summary": ("harness/report/summary.py", ["tests/test_summary.py"]),
     "jsbsim_plant": ("harness/plants/jsbsim/plant.py", ["tests/test_jsbsim_plant.py"]),

@@ -105,6 +105,47 @@ def test_result_means_and_budget():
     assert frame.status.tolist() == res.status.tolist()
 
 
+class BudgetedPlant(ScriptedPlant):
+    """A scripted plant that also integrates an energy budget: term j of flight i at update k is
+    (k + 1)·(i + 1)·10^j J, a value that changes at every update."""
+
+    def energy_budget_j(self):
+        from harness.plants.contract import BUDGET_TERMS
+
+        n = self.altitude.shape[1]
+        return {t: [(self.k + 1.0) * (i + 1) * 10.0**j for i in range(n)] for j, t in enumerate(BUDGET_TERMS)}
+
+
+def test_budget_is_latched_at_the_last_healthy_update_and_reported_as_mean_powers():
+    from harness.plants.contract import BUDGET_TERMS
+
+    altitude = [[101.0, 120.0, 201.0, 99.0], [102.0, 160.0, 202.0, 98.0], [103.0, 170.0, 203.0, 97.0]]
+    airspeed = [[22.5, 22.0, 25.0, 22.0], [23.0, 21.0, 24.0, 22.0], [23.5, 20.0, 23.0, math.nan]]
+    energy = [[1e4] * 4, [2e4] * 4, [3e4] * 4]
+    plant = BudgetedPlant(altitude, airspeed, energy, [[True] * 4] * 3, [[""] * 4] * 3)
+    ledger = FlightLedger(H0, 50.0)
+    for k in range(3):
+        plant.k = k
+        ledger.latch(plant, 10.0 * (k + 1))
+    assert ledger.alive.tolist() == [True, False, True, False]  # 1 leaves the band at update 1, 3 NaN at 2
+    last = np.array([3.0, 2.0, 3.0, 3.0])  # the update (1-based) each flight was last judged on
+    budget = ledger.energy_budget_j
+    assert budget is not None and list(budget) == list(BUDGET_TERMS)
+    for j, t in enumerate(BUDGET_TERMS):
+        np.testing.assert_array_equal(budget[t], last * np.arange(1, 5) * 10.0**j, err_msg=t)
+        assert budget[t].dtype == float
+    init = InitialConditions.broadcast(4, x_east_m=0.0, y_north_m=0.0, altitude_m=H0, airspeed_mps=V0,
+                                       heading_rad=0.0)  # fmt: skip
+    tf = 30.0
+    res = ledger.result(np.array(["reference"] * 4), init, tf, 20.0, 9.7, pd.DataFrame(), None)
+    assert res.final_time_s == tf
+    frame = res.budget_frame()
+    assert frame is not None
+    for j, t in enumerate(BUDGET_TERMS):  # J / t_f for the healthy flights, NaN for the failed ones
+        np.testing.assert_allclose(frame[f"{t}_w"].to_numpy()[[0, 2]], np.array([3.0, 9.0]) * 10.0**j / tf, rtol=1e-14)
+        assert frame[f"{t}_w"].isna().tolist() == [False, True, False, True]
+
+
 def test_altitude_band_edges_are_inside():
     plant = ScriptedPlant([[150.0, 50.0, 150.01, 49.99]], [[22.0] * 4], [[1.0] * 4], [[True] * 4], [[""] * 4])
     ledger = FlightLedger(np.full(4, 100.0), 50.0)
@@ -135,6 +176,7 @@ def test_substeps_divide_the_update_into_whole_plant_steps():
     assert _substeps(10.0, 20.0, 0.5) == (10.0, 1)
     assert _substeps(3.5, 1.0, 0.5) == (3.5, 1)  # 7 steps: only 1 chunk divides them
     assert _substeps(1.0, 0.3, 0.5) == (0.5, 2)  # 2 steps: one chunk a step
+    assert _substeps(6.0, 3.0, 2.0) == (6.0, 1)  # 3 s is 1.5 steps: 3 steps have only 1 chunk
 
 
 def test_sensor_ticks_divide_the_update_and_the_history():

@@ -13,7 +13,7 @@ from harness.flight.sensing import ESTIMATION_COLUMNS, EstimatorSettings, Sensin
 from harness.guidance.contract import LawContext
 from harness.guidance.first_order import FirstOrderLaw, GuidanceSettings
 from harness.names import STRATEGIES
-from harness.plants.contract import InitialConditions
+from harness.plants.contract import HISTORY_COLUMNS, InitialConditions
 from harness.plants.pointmass.model import PointMassPlant
 
 
@@ -153,13 +153,13 @@ def test_gps_latency_and_pitot_lag_on_an_accelerating_flight():
     s = Sensing(SensorModels(sample_rate_hz=10.0, gps_rate_hz=10.0, gps_latency_s=latency), EstimatorSettings(wind_window_s=0.1), np.zeros(1))
     for k in range(60):
         s.observe(_ramp_states(k * period, a), still)
-    m = s.measure(_ramp_states(59 * period, a))
+    m = s.measure()
     assert m.wind.velocity[0, 1] == pytest.approx(-a * latency, rel=1e-9)
     s = Sensing(SensorModels(sample_rate_hz=10.0, airspeed_lag_s=tau), EstimatorSettings(), np.zeros(1))
     for k in range(200):
         s.observe(_ramp_states(k * period, a), still)
     lag = a * period / math.expm1(period / tau)
-    assert s.measure(_ramp_states(199 * period, a)).airspeed_mps[0] == pytest.approx(20.0 + a * 19.9 - lag, rel=1e-9)
+    assert s.measure().airspeed_mps[0] == pytest.approx(20.0 + a * 19.9 - lag, rel=1e-9)
     assert lag == pytest.approx(a * tau, rel=0.2)
 
 
@@ -172,3 +172,81 @@ def test_the_law_adjusts_from_the_measured_heading(vehicle, rho, v_star):
     # and the autopilot holds the *measured* heading at the command: the true heading stays put
     # (were the plant sent the biased command, it would turn 5 deg per update)
     np.testing.assert_allclose(res.updates.heading_deg, np.repeat([[30.0, 200.0]], 3, axis=0).ravel(), atol=1e-3)
+
+
+# ------------------------------------------------------------------ what the loop hands on
+
+
+class _RecordingLaw:
+    """A wrapper satisfying the law contract: the wrapped law's commands, and every observation it was given."""
+
+    def __init__(self, law):
+        self.law, self.seen = law, []
+
+    def reset(self, start):
+        self.law.reset(start)
+
+    def update(self, obs):
+        self.seen.append(obs)
+        return self.law.update(obs)
+
+
+class _CountingSensing(Sensing):
+    """Sensing that also records the time of every sensor tick."""
+
+    def __init__(self, *a, **k):
+        super().__init__(*a, **k)
+        self.ticks_s: list[float] = []
+
+    def observe(self, s, wind):
+        self.ticks_s.append(float(s.t_s[0]))
+        super().observe(s, wind)
+
+
+class _CommandLog(PointMassPlant):
+    """The point-mass plant, recording the altitude commands it is sent."""
+
+    def command(self, airspeed_mps, heading_rad, altitude_m):
+        self.altitude_commands = [*getattr(self, "altitude_commands", []), np.asarray(altitude_m, float).copy()]
+        super().command(airspeed_mps, heading_rad, altitude_m)
+
+
+@pytest.mark.parametrize("history_s", [None, 2.0])
+def test_the_loop_gives_the_law_the_measurements_and_ticks_the_sensors_once_a_period(vehicle, rho, v_star, history_s):
+    """With biased air data the law sees V + b_V and ψ + b_ψ and the estimated wind, never the truth;
+    the sensors tick exactly every period (ticks at k·period, the start included, none twice), the
+    plant is commanded the start altitude, and the history keeps its own interval."""
+    from harness.environment.wind import SinusoidalWind
+
+    wind = SinusoidalWind(9.5, 90.0, 0.5, 0.5, 2e-3)
+    heads, n, updates, dt, period = np.array([20.0, 200.0]), 2, 3, 10.0, 0.5
+    plant = _CommandLog(n, wind, vehicle, rho, 0.1)
+    law = _RecordingLaw(FirstOrderLaw())
+    context = LawContext(GuidanceSettings(), vehicle, plant.norm)
+    ic = InitialConditions.broadcast(n, x_east_m=0.0, y_north_m=0.0, altitude_m=150.0, airspeed_mps=v_star,
+                                     heading_rad=np.radians(heads))  # fmt: skip
+    sensing = _CountingSensing(SensorModels(sample_rate_hz=1 / period, gps_rate_hz=1 / period, airspeed_bias_mps=0.8,
+                                            heading_bias_deg=5.0), EstimatorSettings(), heads)  # fmt: skip
+    settings = LoopSettings(update_interval_s=dt, updates=updates, history_interval_s=history_s)
+    res = fly_guided(plant, law, context, ["both", "both"], ic, v_star, vehicle.mass_kg, settings, sensing=sensing)
+
+    np.testing.assert_allclose(sensing.ticks_s, np.arange(updates * dt / period + 1) * period, atol=1e-9)
+    assert len(plant.altitude_commands) == updates
+    assert all(np.array_equal(h, [150.0, 150.0]) for h in plant.altitude_commands)
+    log = res.updates
+    assert len(law.seen) == updates
+    for k, obs in enumerate(law.seen):
+        row = log[log["update"] == k]
+        np.testing.assert_allclose(obs.airspeed_mps, row.airspeed_mps + 0.8, rtol=1e-12)
+        np.testing.assert_allclose(np.degrees(np.mod(obs.heading_rad, 2 * math.pi)), np.mod(row.heading_deg + 5.0, 360.0),
+                                   atol=1e-9)  # fmt: skip
+        truth = wind.sample(obs.x_east_m, obs.y_north_m, obs.altitude_m, obs.t_s)
+        np.testing.assert_allclose(obs.wind.velocity[:, 0] - truth.velocity[:, 0], row.wind_error_east_mps, atol=1e-12)
+        assert np.all(np.abs(obs.wind.velocity[:, 0] - truth.velocity[:, 0]) > 0.05)  # the estimate, not the truth
+    if history_s is None:
+        assert res.history is None
+    else:
+        h = res.history
+        assert list(h.columns) == ["flight", *HISTORY_COLUMNS]
+        np.testing.assert_allclose(np.sort(h.t_s.unique()), np.arange(updates * dt / history_s + 1) * history_s, atol=1e-9)
+        assert (h.groupby("flight").size() == updates * dt / history_s + 1).all()

@@ -243,7 +243,7 @@ def fly_guided(
             obs = Observation.of(s, sample)
             errors: dict[str, Array] = {}
             if sensing is not None:  # the law sees what the sensors and estimators give
-                meas = sensing.measure(s)
+                meas = sensing.measure()
                 obs = replace(obs, airspeed_mps=meas.airspeed_mps, heading_rad=meas.heading_rad, wind=meas.wind)
                 errors = estimation_errors(meas, s, sample)
             cmd = law.update(obs)

@@ -166,8 +166,9 @@ class Sensing:
             self._fixes.append((float(s.t_s.flat[0]) if np.ndim(s.t_s) else float(s.t_s), p_gps, w_hat))
         self._tick += 1
 
-    def measure(self, s: PlantState) -> Measurement:
-        """Measured airspeed and heading and the estimated wind sample, at the current state."""
+    def measure(self) -> Measurement:
+        """Measured airspeed and heading and the estimated wind sample, from the ticks observed so
+        far (the last one is the current state)."""
         if self._last_air is None:
             raise RuntimeError("Sensing.measure before any observe")
         n = len(self._rng)
@@ -182,7 +183,7 @@ class Sensing:
             p = np.stack([f[1] for f in sel], axis=1)  # (n, m, 3)
             w = np.stack([f[2] for f in sel], axis=1)  # (n, m, 3)
             a = np.concatenate([np.ones(p.shape[:2] + (1,)), p[..., :2] - p[:, -1:, :2]], axis=-1)  # (n, m, 3)
-            v_mean = float(np.mean(self._last_air[0])) if self._last_air is not None else 0.0
+            v_mean = float(np.mean(self._last_air[0]))
             var = float(np.mean(self.models.wind_noise_variance(v_mean)[:2])) + est.model_error_mps**2
             ata = np.einsum("nmi,nmj->nij", a, a)
             # the prior's ridge, and at least a relative 1e-9 so that a straight path is solvable
