@@ -48,7 +48,8 @@ MODULES: dict[str, tuple[str, list[str]]] = {
     ),
     "guidance": (
         "harness/guidance/first_order.py",
-        ["tests/test_guidance.py", PA + "test_law_steps_downhill_on_the_projected_power", PA + "test_dead_band_both_edges"],
+        ["tests/test_guidance.py", PA + "test_law_steps_downhill_on_the_projected_power", PA + "test_dead_band_both_edges",
+         PA + "test_runner_steps_are_downhill_with_eta", "tests/test_flight_ledger.py"],
     ),
     "pointmass_model": (
         "harness/plants/pointmass/model.py",
