@@ -184,6 +184,7 @@ class _RecordingLaw:
         self.law, self.seen = law, []
 
     def reset(self, start):
+        self.start = start
         self.law.reset(start)
 
     def update(self, obs):
@@ -213,7 +214,8 @@ class _CommandLog(PointMassPlant):
 
 @pytest.mark.parametrize("history_s", [None, 2.0])
 def test_the_loop_gives_the_law_the_measurements_and_ticks_the_sensors_once_a_period(vehicle, rho, v_star, history_s):
-    """With biased air data the law sees V + b_V and ψ + b_ψ and the estimated wind, never the truth;
+    """The law is reset knowing the plant's wind field; with biased air data it sees V + b_V and
+    ψ + b_ψ and the estimated wind, never the truth;
     the sensors tick exactly every period (ticks at k·period, the start included, none twice), the
     plant is commanded the start altitude, and the history keeps its own interval."""
     from harness.environment.wind import SinusoidalWind
@@ -230,6 +232,7 @@ def test_the_loop_gives_the_law_the_measurements_and_ticks_the_sensors_once_a_pe
     settings = LoopSettings(update_interval_s=dt, updates=updates, history_interval_s=history_s)
     res = fly_guided(plant, law, context, ["both", "both"], ic, v_star, vehicle.mass_kg, settings, sensing=sensing)
 
+    assert law.start.wind is wind  # a model-based law knows the field the plant flies in
     np.testing.assert_allclose(sensing.ticks_s, np.arange(updates * dt / period + 1) * period, atol=1e-9)
     assert len(plant.altitude_commands) == updates
     assert all(np.array_equal(h, [150.0, 150.0]) for h in plant.altitude_commands)
