@@ -5,8 +5,8 @@
 # 67 392 in all; 44 928 JSBSim flights of 500 s at ~0.55 CPU-s each = ~7 CPU-hours (about 3.5 h
 # on a 2-core machine, ~4 min on 100 cores: python -m harness.deploy, docs/scale-out.md),
 # the point-mass part about a minute. The report's attribution re-flies the point-mass a few
-# times: a few more minutes. Flown with variants [ideal] and 36 headings (step 10) in 56 min on
-# 2 cores: docs/fidelity-results.md.
+# times: a few more minutes. Flown with variants [ideal] in 2 h 0 min on 2 cores (12 500 CPU-s):
+# docs/fidelity-results.md.
 # No time history (it would hold ~7 M rows); fly experiments/fidelity-single-flight.yaml for one.
 name: fidelity-benefit-vs-frequency
 description: >-

@@ -44,7 +44,7 @@ evaluation:
   initial_headings_deg:
     start: 0.0
     stop: 360.0
-    step: 10.0
+    step: 5.0
   start_position_m:
   - 0.0
   - 0.0
