@@ -171,6 +171,28 @@ def test_benefit_interval_matches_a_paired_t_by_hand():
     assert lo == pytest.approx(b - half, rel=1e-6) and hi == pytest.approx(b + half, rel=1e-6)
 
 
+def test_benefit_interval_is_the_delta_method_for_a_ratio_of_means():
+    """With a reference that varies over the headings the interval is the delta method's for
+    B = 100 (1 - R), R = mean(P_i)/mean(P_0): SE = 100 std(P_i - R P_0) / (sqrt(n) mean(P_0));
+    with two headings it uses t_{0.975, 1} = 12.706 (finite), with one it is NaN."""
+    from harness.report.summary import benefit_interval
+
+    rng = np.random.default_rng(3)
+    p0 = 400.0 + 25.0 * rng.standard_normal(12)
+    pi = 0.96 * p0 + 4.0 * rng.standard_normal(12)
+    b, lo, hi = benefit_interval(pi, p0)
+    r = pi.mean() / p0.mean()
+    assert b == pytest.approx(100.0 * (1.0 - r), rel=1e-12)
+    se = 100.0 * np.std(pi - r * p0, ddof=1) / (np.sqrt(12) * p0.mean())
+    t11 = 2.200985160091639  # scipy.stats.t.ppf(0.975, 11)
+    assert lo == pytest.approx(b - t11 * se, rel=1e-9) and hi == pytest.approx(b + t11 * se, rel=1e-9)
+    b2, lo2, hi2 = benefit_interval(pi[:2], p0[:2])
+    r2 = pi[:2].mean() / p0[:2].mean()
+    se2 = 100.0 * np.std(pi[:2] - r2 * p0[:2], ddof=1) / (np.sqrt(2) * p0[:2].mean())
+    assert hi2 - b2 == pytest.approx(12.706204736174694 * se2, rel=1e-9)
+    assert all(np.isnan(benefit_interval(pi[:1], p0[:1])[1:]))
+
+
 def test_start_phases_pool_start_positions_across_one_wavelength(tmp_path):
     """evaluation.start_phases: 2 flies every heading from the origin and from half a wavelength
     along (east and north); its benefit equals the benefit of the two single-start runs pooled."""
