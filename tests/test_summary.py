@@ -346,3 +346,33 @@ def test_array_path_bitwise_equal_to_the_groupby_path():
     slow = pd.DataFrame(sm._rows_by_groupby(fl, paths, measures))
     _bitwise_equal(fast, slow)
     assert len(fast) == 24 and fast["benefit_pct"].notna().sum() >= 20  # not a comparison of NaNs
+
+
+@pytest.mark.parametrize("strategy", ["reference", "both"])
+def test_array_path_hands_what_it_cannot_pair_to_the_groupby_path(strategy, monkeypatch):
+    """Where the fast path cannot pair by heading (a heading flown twice, in the reference or in
+    a strategy) it hands the whole summary to the pandas groups, and their rows come out bit for bit."""
+    from harness.report import summary as sm
+
+    e = parse_experiment(
+        "name: s\nmodels: [pointmass]\nguidance: {strategies: [reference, heading, both]}\n"
+        "evaluation: {initial_headings_deg: [0, 90, 180, 270]}\nsweep: {wind.amplitude: [0.1, 0.5]}\n"
+    )
+    f = expand_flights(e)
+    rng = np.random.default_rng(5)
+    f["mean_power_w"] = 400.0 + rng.standard_normal(len(f)) * 5.0
+    f["energy_corrected_mean_power_w"] = f["mean_power_w"] - 1.0
+    f["shaft_mean_power_w"] = f["mean_power_w"] / 0.7
+    f["status"], f["reason"] = "ok", ""
+    twice = f.index[(f.strategy == strategy) & (f.sweep_point == 1)][:2]
+    f.loc[twice, "initial_heading_deg"] = 90.0
+    paths = e.sweep_paths()
+    fl = f.sort_values("flight_id", kind="stable")
+    measures = [(m, b) for m, b in sm.MEASURES if m in fl.columns]
+    slow = pd.DataFrame(sm._rows_by_groupby(fl, paths, measures))
+    calls = []
+    groupby = sm._rows_by_groupby
+    monkeypatch.setattr(sm, "_rows_by_groupby", lambda *a: calls.append(1) or groupby(*a))
+    fast = pd.DataFrame(sm._rows_by_arrays(fl, paths, measures))
+    assert calls == [1]  # it did hand over
+    _bitwise_equal(fast, slow)
