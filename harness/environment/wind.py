@@ -15,7 +15,7 @@ from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
 from types import ModuleType
-from typing import Any, TypeAlias, cast, overload
+from typing import Any, TypeAlias, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -193,31 +193,31 @@ class SinusoidalWind(WindField):
             np.asarray(x_m, dtype=float), np.asarray(y_m, dtype=float),
         )  # fmt: skip
 
-    def _velocity_and_jacobian(
-        self, x_m: ArrayLike, y_m: ArrayLike, h_m: ArrayLike, t_s: ArrayLike, velocity: bool, jacobian: bool
-    ) -> tuple[Array | None, Array | None]:
-        """W (..., 3) m/s and/or its Jacobian (..., 3, 3) 1/s from one evaluation of the magnitude."""
-        s, c = sincos_deg(self.direction_deg)
-        m, dm_dx, dm_dy = self._magnitude_and_gradient(x_m, y_m)
-        shape = _shape(x_m, y_m, h_m, t_s)
-        vel = jac = None
-        if velocity:
-            vel = np.zeros(shape + (3,))
-            vel[..., 0] = m * s
-            vel[..., 1] = m * c
-        if jacobian:
-            jac = np.zeros(shape + (3, 3))
-            jac[..., 0, 0] = dm_dx * s
-            jac[..., 0, 1] = dm_dy * s
-            jac[..., 1, 0] = dm_dx * c
-            jac[..., 1, 1] = dm_dy * c
-        return vel, jac
-
     def velocity(self, x_m: ArrayLike, y_m: ArrayLike, h_m: ArrayLike, t_s: ArrayLike) -> Array:
-        return cast(Array, self._velocity_and_jacobian(x_m, y_m, h_m, t_s, True, False)[0])
+        m, _, _ = self._magnitude_and_gradient(x_m, y_m)
+        return self._velocity_of(m, _shape(x_m, y_m, h_m, t_s))
 
     def jacobian(self, x_m: ArrayLike, y_m: ArrayLike, h_m: ArrayLike, t_s: ArrayLike) -> Array:
-        return cast(Array, self._velocity_and_jacobian(x_m, y_m, h_m, t_s, False, True)[1])
+        _, dm_dx, dm_dy = self._magnitude_and_gradient(x_m, y_m)
+        return self._jacobian_of(dm_dx, dm_dy, _shape(x_m, y_m, h_m, t_s))
+
+    def _velocity_of(self, m: Array, shape: tuple[int, ...]) -> Array:
+        """W (..., 3) m/s from the magnitude W_m."""
+        s, c = sincos_deg(self.direction_deg)
+        out = np.zeros(shape + (3,))
+        out[..., 0] = m * s
+        out[..., 1] = m * c
+        return out
+
+    def _jacobian_of(self, dm_dx: Array, dm_dy: Array, shape: tuple[int, ...]) -> Array:
+        """∂W/∂(x, y, h) (..., 3, 3) 1/s from the magnitude's gradient."""
+        s, c = sincos_deg(self.direction_deg)
+        out = np.zeros(shape + (3, 3))
+        out[..., 0, 0] = dm_dx * s
+        out[..., 0, 1] = dm_dy * s
+        out[..., 1, 0] = dm_dx * c
+        out[..., 1, 1] = dm_dy * c
+        return out
 
     def time_derivative(
         self, x_m: ArrayLike, y_m: ArrayLike, h_m: ArrayLike, t_s: ArrayLike
@@ -227,8 +227,10 @@ class SinusoidalWind(WindField):
     def sample(self, x_m: ArrayLike, y_m: ArrayLike, h_m: ArrayLike, t_s: ArrayLike) -> WindSample:
         """Velocity, Jacobian and time derivative, the magnitude and its gradient evaluated once
         for both (the guidance loop samples every update)."""
-        vel, jac = self._velocity_and_jacobian(x_m, y_m, h_m, t_s, True, True)
-        return WindSample(cast(Array, vel), cast(Array, jac), self.time_derivative(x_m, y_m, h_m, t_s))
+        m, dm_dx, dm_dy = self._magnitude_and_gradient(x_m, y_m)
+        shape = _shape(x_m, y_m, h_m, t_s)
+        return WindSample(self._velocity_of(m, shape), self._jacobian_of(dm_dx, dm_dy, shape),
+                          self.time_derivative(x_m, y_m, h_m, t_s))  # fmt: skip
 
     def sinusoid(self) -> SinusoidParameters:
         return SinusoidParameters(

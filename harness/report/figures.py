@@ -292,7 +292,7 @@ def _plot_path(summary: pd.DataFrame, sweep_paths: list[str], path: str, target:
             title += f"{'  ' if title else ''}({failed} failed flights)"
         # a fixed title offset: matplotlib's automatic one measures every tick label of the panel
         # and its twins at each draw (a third of these figures' cost)
-        sec_axis = path.endswith("wavenumber_rad_per_m") and positive and k < ncols
+        sec_axis = secondary and positive and k < ncols
         ax.set_title(title, fontsize=9, y=1.0, pad=_title_pad_pt(SECONDARY_TICK_PT if sec_axis else None))
         if log_x:
             ax.set_xscale("log")
