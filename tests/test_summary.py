@@ -12,6 +12,18 @@ from harness.config import expand_flights, parse_experiment
 from harness.report.summary import summarize
 
 
+@pytest.fixture(params=["arrays", "groups"])
+def summarize_by(request: pytest.FixtureRequest):
+    """summarize() through each of its grouping paths: a table with a ``start_phase`` column (one
+    start phase; the paired unit is (heading, phase)) is grouped by pandas, one without it on numpy
+    arrays. Both must give the same summary."""
+
+    def run(flights: pd.DataFrame, paths: list[str]) -> pd.DataFrame:
+        return summarize(flights.assign(start_phase=0) if request.param == "groups" else flights, paths)
+
+    return run
+
+
 def synthetic() -> tuple[pd.DataFrame, list[str]]:
     e = parse_experiment(
         "name: s\nmodels: [pointmass, jsbsim]\nguidance: {strategies: [reference, airspeed, both]}\n"
@@ -30,9 +42,9 @@ def synthetic() -> tuple[pd.DataFrame, list[str]]:
     return f, e.sweep_paths()
 
 
-def test_benefits_by_hand():
+def test_benefits_by_hand(summarize_by):
     f, paths = synthetic()
-    s = summarize(f, paths)
+    s = summarize_by(f, paths)
     assert list(s.columns[:12]) == [
         "model", "variant", "sweep_point", "wind.amplitude", "law", "strategy", "mean_power_w", "benefit_pct",
         "energy_corrected_mean_power_w", "energy_corrected_benefit_pct", "n_flights", "n_failed",
@@ -56,9 +68,18 @@ def test_benefits_by_hand():
     assert row["wind.amplitude"] == 0.5
     ref = s[s.strategy == "reference"]
     assert (ref.benefit_pct == 0).all() and (ref.energy_corrected_benefit_pct == 0).all()
+    # the interval is the paper's measure's (not the energy-corrected one's, which differs)
+    from harness.report.summary import benefit_interval
+
+    sel = (f.model == "jsbsim") & (f.sweep_point == 1)
+    by = {k: f[sel & (f.strategy == k)].sort_values("initial_heading_deg") for k in ("reference", "both")}
+    want = benefit_interval(by["both"].mean_power_w, by["reference"].mean_power_w)
+    other = benefit_interval(by["both"].energy_corrected_mean_power_w, by["reference"].energy_corrected_mean_power_w)
+    assert abs(other[2] - want[2]) > 1e-6  # the two measures' intervals are told apart
+    assert (row.benefit_ci_low_pct, row.benefit_ci_high_pct) == pytest.approx(want[1:], rel=1e-12)
 
 
-def test_pairwise_complete_failures():
+def test_pairwise_complete_failures(summarize_by):
     f, paths = synthetic()
     sel = (f.model == "pointmass") & (f.sweep_point == 0)
     # the airspeed flight at 180 fails; the reference flight at 0 fails
@@ -68,7 +89,7 @@ def test_pairwise_complete_failures():
         f.loc[bad, ["mean_power_w", "energy_corrected_mean_power_w", "shaft_mean_power_w"]] = np.nan
         f.loc[bad, "status"] = "failed"
         f.loc[bad, "reason"] = "left the altitude band"
-    s = summarize(f, paths)
+    s = summarize_by(f, paths)
     g = s[(s.model == "pointmass") & (s.sweep_point == 0)].set_index("strategy")
     # means over the ok flights of each group
     assert g.loc["reference", "mean_power_w"] == pytest.approx(np.mean([101.0, 102.0]))
@@ -88,30 +109,30 @@ def test_pairwise_complete_failures():
     assert other.n_paired == 3
 
 
-def test_all_failed_gives_nan_not_error():
+def test_all_failed_gives_nan_not_error(summarize_by):
     f, paths = synthetic()
     f.loc[f.strategy == "both", ["mean_power_w", "energy_corrected_mean_power_w"]] = np.nan
     f.loc[f.strategy == "both", "status"] = "failed"
-    s = summarize(f, paths)
+    s = summarize_by(f, paths)
     both = s[s.strategy == "both"]
     assert both.benefit_pct.isna().all() and (both.n_failed == 3).all() and (both.n_paired == 0).all()
 
 
-def test_row_order_does_not_matter():
+def test_row_order_does_not_matter(summarize_by):
     f, paths = synthetic()
-    a = summarize(f, paths)
-    b = summarize(f.sample(frac=1.0, random_state=1), paths)
+    a = summarize_by(f, paths)
+    b = summarize_by(f.sample(frac=1.0, random_state=1), paths)
     pd.testing.assert_frame_equal(a, b)
 
 
-def test_no_sweep_and_without_shaft_column():
+def test_no_sweep_and_without_shaft_column(summarize_by):
     e = parse_experiment("name: n\nevaluation: {initial_headings_deg: [0, 180]}\n")
     f = expand_flights(e)
     f["mean_power_w"] = 100.0 - 5.0 * (f.strategy != "reference")
     f["energy_corrected_mean_power_w"] = f["mean_power_w"]
     f["status"] = "ok"
     f["reason"] = ""
-    s = summarize(f, [])
+    s = summarize_by(f, [])
     assert "shaft_mean_power_w" not in s.columns
     assert list(s.strategy) == ["reference", "airspeed", "heading", "both"]
     assert s.benefit_pct.tolist() == pytest.approx([0.0, 5.0, 5.0, 5.0])
@@ -225,13 +246,13 @@ def test_start_phases_pool_start_positions_across_one_wavelength(tmp_path):
     assert "start_phase" not in expand_flights(parse_experiment(base + ev + "}\n")).columns
 
 
-def test_failed_flight_with_finite_power_is_left_out_everywhere():
+def test_failed_flight_with_finite_power_is_left_out_everywhere(summarize_by):
     """A plant may report a failure after integrating a finite energy: status decides, not NaN."""
     f, paths = synthetic()
     sel = (f.model == "pointmass") & (f.sweep_point == 0)
     bad = sel & (f.strategy == "airspeed") & (f.initial_heading_deg == 180)
     f.loc[bad, "status"] = "failed"  # powers stay finite
-    s = summarize(f, paths)
+    s = summarize_by(f, paths)
     g = s[(s.model == "pointmass") & (s.sweep_point == 0)].set_index("strategy")
     assert g.loc["airspeed", "mean_power_w"] == pytest.approx(np.mean([90.0, 91.0]))
     assert g.loc["airspeed", "shaft_mean_power_w"] == pytest.approx(2 * np.mean([90.0, 91.0]))
@@ -240,65 +261,80 @@ def test_failed_flight_with_finite_power_is_left_out_everywhere():
     assert g.loc["airspeed", "benefit_pct"] == pytest.approx(100 * (p0 - np.mean([90.0, 91.0])) / p0)
 
 
-def test_variant_and_shaft_columns_are_carried():
+def test_variant_and_shaft_columns_are_carried(summarize_by):
     f, paths = synthetic()
     f.loc[f.model == "jsbsim", "variant"] = "propeller"
-    s = summarize(f, paths)
+    s = summarize_by(f, paths)
     assert set(zip(s.model, s.variant, strict=True)) == {("pointmass", "paper"), ("jsbsim", "propeller")}
     ref = s[(s.model == "jsbsim") & (s.sweep_point == 0) & (s.strategy == "reference")].iloc[0]
     assert ref.shaft_mean_power_w == pytest.approx(2 * 1.1 * np.mean([100.0, 101.0, 102.0]))
     assert ref.shaft_benefit_pct == 0.0
 
 
-def test_missing_variant_value_keeps_its_rows():
+def test_missing_variant_value_keeps_its_rows(summarize_by):
     """A flight table read back from a file may hold no variant (NaN) for a model: its rows stay."""
     f, paths = synthetic()
     f["variant"] = f["variant"].astype(object)
     f.loc[f.model == "pointmass", "variant"] = None
-    s = summarize(f, paths)
+    s = summarize_by(f, paths)
     assert len(s) == 2 * 2 * 3 and (s[s.model == "pointmass"].n_flights == 3).all()
 
 
-def test_one_heading_per_group():
+def test_one_heading_per_group(summarize_by):
     e = parse_experiment("name: one\nevaluation: {initial_headings_deg: [45]}\nsweep: {wind.amplitude: [0.1, 0.5]}\n")
     f = expand_flights(e)
     f["mean_power_w"] = 100.0 - 5.0 * (f.strategy != "reference") - 10.0 * f.sweep_point
     f["energy_corrected_mean_power_w"] = f["mean_power_w"]
     f["status"] = "ok"
     f["reason"] = ""
-    s = summarize(f, e.sweep_paths())
+    s = summarize_by(f, e.sweep_paths())
     assert s["wind.amplitude"].tolist() == [0.1] * 4 + [0.5] * 4
     assert (s.n_flights == 1).all() and (s.n_paired == 1).all()
+    assert s.mean_power_w.tolist() == [100.0, 95.0, 95.0, 95.0, 90.0, 85.0, 85.0, 85.0]
+    # a group of one flight: the reference alone, from one heading
+    alone = f[f.strategy == "reference"]
+    s1 = summarize_by(alone, e.sweep_paths())
+    assert s1.mean_power_w.tolist() == [100.0, 90.0] and s1["wind.amplitude"].tolist() == [0.1, 0.5]
+    assert (s1.benefit_pct == 0).all() and (s1.benefit_ci_low_pct == 0).all() and (s1.n_paired == 1).all()
 
 
-def test_n_paired_counts_the_papers_measure():
+def test_n_paired_counts_the_papers_measure(summarize_by):
     """n_paired is for mean_power_w even when another measure is missing on a heading."""
     f, paths = synthetic()
     sel = (f.model == "pointmass") & (f.sweep_point == 0) & (f.initial_heading_deg == 0)
     f.loc[sel & (f.strategy == "both"), ["energy_corrected_mean_power_w", "shaft_mean_power_w"]] = np.nan
-    s = summarize(f, paths)
+    s = summarize_by(f, paths)
     g = s[(s.model == "pointmass") & (s.sweep_point == 0)].set_index("strategy")
     assert g.loc["both", "n_paired"] == 3
     p0, p3 = np.mean([101.0, 102.0]), np.mean([81.0, 82.0])
     assert g.loc["both", "energy_corrected_benefit_pct"] == pytest.approx(100 * ((p0 - 1) - (p3 - 1)) / (p0 - 1))
 
 
-def test_reference_all_failed_gives_nan_benefits():
+def test_reference_all_failed_gives_nan_benefits(summarize_by):
     f, paths = synthetic()
     ref = f.strategy == "reference"
     f.loc[ref, ["mean_power_w", "energy_corrected_mean_power_w", "shaft_mean_power_w"]] = np.nan
     f.loc[ref, "status"] = "failed"
-    s = summarize(f, paths)
+    s = summarize_by(f, paths)
     assert s.benefit_pct.isna().all() and s.energy_corrected_benefit_pct.isna().all()
     assert (s[s.strategy == "reference"].n_failed == 3).all()
+    # a run of the reference alone, every flight failed: the numeric columns stay float (NaN)
+    s = summarize_by(f[ref], paths)
+    assert len(s) == 4 and s.benefit_pct.isna().all()
+    numeric = [c for c in s.columns if c.endswith(("_w", "_pct"))]
+    assert len(numeric) == 8 and all(s[c].dtype == np.float64 for c in numeric)
 
 
-def test_empty_table_and_missing_measure_give_the_columns():
+def test_empty_table_and_missing_measure_give_the_columns(summarize_by):
     f, paths = synthetic()
-    empty = summarize(f.iloc[:0], paths)
+    empty = summarize_by(f.iloc[:0], paths)
     assert empty.empty and "benefit_pct" in empty.columns and "n_paired" in empty.columns
-    s = summarize(f.drop(columns=["energy_corrected_mean_power_w"]), paths)
+    s = summarize_by(f.drop(columns=["energy_corrected_mean_power_w"]), paths)
     assert s.energy_corrected_mean_power_w.dtype == float and s.energy_corrected_mean_power_w.isna().all()
+    # the paper's measure alone: the reference's interval is still [0, 0]
+    s = summarize_by(f.drop(columns=["energy_corrected_mean_power_w", "shaft_mean_power_w"]), paths)
+    ref = s[s.strategy == "reference"]
+    assert len(ref) == 4 and (ref.benefit_ci_low_pct == 0).all() and (ref.benefit_ci_high_pct == 0).all()
 
 
 def _bitwise_equal(a: pd.DataFrame, b: pd.DataFrame) -> None:
@@ -311,10 +347,13 @@ def _bitwise_equal(a: pd.DataFrame, b: pd.DataFrame) -> None:
             assert x.tolist() == y.tolist(), c
 
 
-def test_array_path_bitwise_equal_to_the_groupby_path():
+@pytest.mark.parametrize("flight_order", ["grouped", "interleaved"])
+def test_array_path_bitwise_equal_to_the_groupby_path(flight_order, monkeypatch):
     """The fast path (numpy arrays, paired unit = heading) gives every cell bit for bit as the
     pandas groups do, with irregular powers (the summation order matters), failed flights, NaN
-    and inf measures, and headings missing from the reference at some points."""
+    and inf measures, and headings missing from the reference at some points; also when the
+    flight ids interleave the groups (a table assembled from several runs), and it pairs such a
+    table itself, without handing it to the groups."""
     from harness.report import summary as sm
 
     e = parse_experiment(
@@ -339,24 +378,47 @@ def test_array_path_bitwise_equal_to_the_groupby_path():
     # headings in a different order per group (flight order is not heading order)
     key = ["model", "sweep_point", "strategy"]
     f["initial_heading_deg"] = f.groupby(key)["initial_heading_deg"].transform(lambda h: rng.permutation(h.to_numpy()))
+    if flight_order == "interleaved":
+        f["flight_id"] = rng.permutation(len(f))
     paths = e.sweep_paths()
     fl = f.sort_values("flight_id", kind="stable")
     measures = [(m, b) for m, b in sm.MEASURES if m in fl.columns]
-    fast = pd.DataFrame(sm._rows_by_arrays(fl, paths, measures))
     slow = pd.DataFrame(sm._rows_by_groupby(fl, paths, measures))
+    monkeypatch.setattr(sm, "_rows_by_groupby", _no_hand_over)
+    fast = pd.DataFrame(sm._rows_by_arrays(fl, paths, measures))
     _bitwise_equal(fast, slow)
     assert len(fast) == 24 and fast["benefit_pct"].notna().sum() >= 20  # not a comparison of NaNs
 
 
-@pytest.mark.parametrize("strategy", ["reference", "both"])
-def test_array_path_hands_what_it_cannot_pair_to_the_groupby_path(strategy, monkeypatch):
+def _no_hand_over(*args: object) -> None:
+    raise AssertionError("the array path handed a table it can pair to the groupby path")
+
+
+def test_array_path_pairs_the_runners_tables_itself(monkeypatch):
+    """Every table of the other tests that has one flight per heading and strategy is summarized
+    by the array path alone (the groups are the slow path)."""
+    from harness.report import summary as sm
+
+    monkeypatch.setattr(sm, "_rows_by_groupby", _no_hand_over)
+    f, paths = synthetic()
+    assert len(summarize(f, paths)) == 12
+    assert len(summarize(_noisy(8), [])) == 4
+
+
+@pytest.mark.parametrize(
+    ("strategy", "headings", "twice"),
+    [("reference", "[0, 90, 180, 270]", (90.0, 0, 2)), ("both", "[0, 90, 180, 270]", (90.0, 0, 2)),
+     ("both", "[0, 90, 180, 270]", (270.0, 2, 4)), ("reference", "[0, 90]", (90.0, 0, 2))],
+)  # fmt: skip
+def test_array_path_hands_what_it_cannot_pair_to_the_groupby_path(strategy, headings, twice, monkeypatch):
     """Where the fast path cannot pair by heading (a heading flown twice, in the reference or in
-    a strategy) it hands the whole summary to the pandas groups, and their rows come out bit for bit."""
+    a strategy; the first or the last heading, or the only two) it hands the whole summary to the
+    pandas groups, and their rows come out bit for bit."""
     from harness.report import summary as sm
 
     e = parse_experiment(
         "name: s\nmodels: [pointmass]\nguidance: {strategies: [reference, heading, both]}\n"
-        "evaluation: {initial_headings_deg: [0, 90, 180, 270]}\nsweep: {wind.amplitude: [0.1, 0.5]}\n"
+        f"evaluation: {{initial_headings_deg: {headings}}}\nsweep: {{wind.amplitude: [0.1, 0.5]}}\n"
     )
     f = expand_flights(e)
     rng = np.random.default_rng(5)
@@ -364,8 +426,8 @@ def test_array_path_hands_what_it_cannot_pair_to_the_groupby_path(strategy, monk
     f["energy_corrected_mean_power_w"] = f["mean_power_w"] - 1.0
     f["shaft_mean_power_w"] = f["mean_power_w"] / 0.7
     f["status"], f["reason"] = "ok", ""
-    twice = f.index[(f.strategy == strategy) & (f.sweep_point == 1)][:2]
-    f.loc[twice, "initial_heading_deg"] = 90.0
+    heading, first, last = twice
+    f.loc[f.index[(f.strategy == strategy) & (f.sweep_point == 1)][first:last], "initial_heading_deg"] = heading
     paths = e.sweep_paths()
     fl = f.sort_values("flight_id", kind="stable")
     measures = [(m, b) for m, b in sm.MEASURES if m in fl.columns]
@@ -376,3 +438,71 @@ def test_array_path_hands_what_it_cannot_pair_to_the_groupby_path(strategy, monk
     fast = pd.DataFrame(sm._rows_by_arrays(fl, paths, measures))
     assert calls == [1]  # it did hand over
     _bitwise_equal(fast, slow)
+
+
+def test_a_measure_none_of_a_models_ok_flights_has_is_nan_for_that_model_only(summarize_by):
+    """A two-model run: the point-mass has no shaft power (NaN on every ok flight), JSBSim has."""
+    f, paths = synthetic()
+    f.loc[f.model == "pointmass", "shaft_mean_power_w"] = np.nan
+    s = summarize_by(f, paths)
+    pm, js = s[s.model == "pointmass"], s[s.model == "jsbsim"]
+    assert pm.shaft_mean_power_w.isna().all() and pm.shaft_benefit_pct.isna().all()
+    assert pm.benefit_pct.notna().all() and (pm.n_paired == 3).all()
+    assert js.shaft_mean_power_w.notna().all()
+    ref = js[(js.sweep_point == 0) & (js.strategy == "reference")].iloc[0]
+    assert ref.shaft_mean_power_w == pytest.approx(2 * 1.1 * np.mean([100.0, 101.0, 102.0]))
+
+
+def test_t_quantile_is_students():
+    from scipy import stats
+
+    from harness.report.summary import t_quantile
+
+    assert math.isnan(t_quantile(1)) and math.isnan(t_quantile(0))
+    assert t_quantile(12) == pytest.approx(stats.t.ppf(0.975, 11), rel=1e-12)
+    assert t_quantile(12, 0.9) == pytest.approx(stats.t.ppf(0.95, 11), rel=1e-12)
+
+
+def test_intervals_at_another_level_and_for_a_non_finite_estimate():
+    from scipy import stats
+
+    from harness.report.summary import benefit_influence, benefit_interval, interval
+
+    rng = np.random.default_rng(7)
+    p0 = 400.0 + 25.0 * rng.standard_normal(10)
+    pi = 0.95 * p0 + 4.0 * rng.standard_normal(10)
+    z = benefit_influence(pi, p0)
+    b, lo, hi = benefit_interval(pi, p0, 0.9)
+    half = stats.t.ppf(0.95, 9) * np.std(z, ddof=1) / np.sqrt(10)
+    assert (lo, hi) == pytest.approx((b - half, b + half), rel=1e-12)
+    assert interval(b, z, 0.9) == pytest.approx((lo, hi), rel=1e-12)
+    assert all(math.isnan(v) for v in interval(math.inf, z)) and all(math.isnan(v) for v in interval(math.nan, z))
+
+
+def test_influence_is_the_jackknife_linearized():
+    """z_h is the first-order effect of heading h on B: leaving it out moves B by −z_h/(n−1) up to
+    terms smaller by a factor of order 1/n (bound 1/n = 0.5 % of max |z|; 0.04 % here), with the
+    sign of the heading's own excess power."""
+    from harness.report.summary import benefit_influence, benefit_interval
+
+    rng = np.random.default_rng(11)
+    n = 200
+    p0 = 400.0 + 25.0 * rng.standard_normal(n)
+    pi = 0.96 * p0 + 4.0 * rng.standard_normal(n)
+    z = benefit_influence(pi, p0)
+    b = benefit_interval(pi, p0)[0]
+    keep = ~np.eye(n, dtype=bool)
+    b_minus = np.array([benefit_interval(pi[k], p0[k])[0] for k in keep])
+    pseudo = (n - 1) * (b - b_minus)
+    assert abs(z.mean()) < 1e-12 * np.abs(z).max()
+    np.testing.assert_allclose(pseudo, z, rtol=0.0, atol=np.abs(z).max() / n)
+
+
+def test_paired_values_keep_the_headings_where_both_are_finite():
+    from harness.report.summary import paired_values
+
+    s = pd.Series([1.0, np.nan, 3.0, 4.0], index=[0.0, 90.0, 180.0, 270.0])
+    r = pd.Series([10.0, 20.0, np.inf, 40.0, 50.0], index=[0.0, 90.0, 180.0, 270.0, 45.0])
+    a, b = paired_values(s, r)
+    assert a.index.tolist() == b.index.tolist() == [0.0, 270.0]
+    assert a.tolist() == [1.0, 4.0] and b.tolist() == [10.0, 40.0]

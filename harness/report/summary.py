@@ -41,7 +41,7 @@ CI_LEVEL = 0.95
 def t_quantile(n: int, level: float = CI_LEVEL) -> float:
     """Two-sided Student-t quantile t_{(1+level)/2, n−1} (NaN for n < 2)."""
     if n < 2:
-        return float("nan")
+        return np.nan
     from scipy.special import stdtrit  # noqa: PLC0415  (lighter than scipy.stats)
 
     return float(stdtrit(n - 1, 0.5 + level / 2.0))
@@ -64,7 +64,7 @@ def interval(estimate: float, influence: npt.ArrayLike, level: float = CI_LEVEL)
     z = z[np.isfinite(z)]
     n = len(z)
     if n < 2 or not np.isfinite(estimate):
-        return float("nan"), float("nan")
+        return np.nan, np.nan
     half = t_quantile(n, level) * float(z.std(ddof=1)) / np.sqrt(n)
     return estimate - half, estimate + half
 
@@ -76,7 +76,7 @@ def benefit_interval(
     pi = np.asarray(strategy_w, float)
     p0 = np.asarray(reference_w, float)
     if len(pi) == 0:
-        return float("nan"), float("nan"), float("nan")
+        return np.nan, np.nan, np.nan
     b = 100.0 * (float(p0.mean()) - float(pi.mean())) / float(p0.mean())
     lo, hi = interval(b, benefit_influence(pi, p0), level)
     return b, lo, hi
@@ -169,9 +169,9 @@ def _rows_by_groupby(
                 if strategy != REFERENCE:
                     si, s0 = paired_values(_by_heading(s, m), ref_series[m])
                     pair = (si.to_numpy(float), s0.to_numpy(float))
-                mean = float(s.loc[ok, m].astype(float).mean()) if ok.any() else float("nan")
+                mean = float(s.loc[ok, m].astype(float).mean()) if ok.any() else np.nan
                 values[m] = (mean, int(ref_series[m].size), pair)
-            _fill_measures(row, strategy, measures, values)
+            _fill_measures(row, measures, values)
             row["n_flights"] = int(len(s))
             row["n_failed"] = int((~ok).sum())
             rows.append(row)
@@ -184,20 +184,18 @@ def _rows_by_groupby(
 _MeasureValues = tuple[float, int, tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]] | None]
 
 
-def _fill_measures(
-    row: dict[str, object], strategy: object, measures: list[tuple[str, str]], values: dict[str, _MeasureValues]
-) -> None:
+def _fill_measures(row: dict[str, object], measures: list[tuple[str, str]], values: dict[str, _MeasureValues]) -> None:
     """The per-measure columns of one summary row, whichever path grouped the flights: each
     measure's mean and benefit (the reference's own benefit is 0, NaN without usable flights), and
     ``n_paired`` and the 95 % interval of the paper's measure."""
     n_paired = 0
-    lo = hi = float("nan")
+    lo = hi = np.nan
     for m, b in measures:
         mean, n_ref, pair = values[m]
         row[m] = mean
         if pair is None:
             n = n_ref
-            benefit = 0.0 if n else float("nan")
+            benefit = 0.0 if n else np.nan
             if m == "mean_power_w" and n:
                 lo = hi = 0.0
         else:
@@ -218,7 +216,7 @@ def _mean_skipna(values: npt.NDArray[np.float64]) -> float:
     nan = np.isnan(values)
     count = values.size - int(nan.sum())
     if count == 0:
-        return float("nan")
+        return np.nan
     if nan.any():
         values = np.where(nan, 0.0, values)
     return float(values.sum() / np.float64(count))
@@ -282,9 +280,9 @@ def _rows_by_arrays(
                         return _rows_by_groupby(flights, sweep_paths, measures)
                     _, i_s, i_r = np.intersect1d(mine[0], h0, assume_unique=True, return_indices=True)
                     pair = (mine[1][i_s], p0[i_r])
-                mean = _mean_skipna(value[m][idx[ok]]) if ok.any() else float("nan")
+                mean = _mean_skipna(value[m][idx[ok]]) if ok.any() else np.nan
                 values[m] = (mean, int(h0.size), pair)
-            _fill_measures(row, strategy, measures, values)
+            _fill_measures(row, measures, values)
             row["n_flights"] = int(len(idx))
             row["n_failed"] = int((~ok).sum())
             rows.append(row)
