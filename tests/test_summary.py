@@ -68,15 +68,25 @@ def test_benefits_by_hand(summarize_by):
     assert row["wind.amplitude"] == 0.5
     ref = s[s.strategy == "reference"]
     assert (ref.benefit_pct == 0).all() and (ref.energy_corrected_benefit_pct == 0).all()
-    # the interval is the paper's measure's (not the energy-corrected one's, which differs)
+
+
+def test_the_interval_is_the_papers_measures(summarize_by):
+    """benefit_ci_*_pct bracket benefit_pct: the paired interval of mean_power_w, not of the
+    energy-corrected or shaft measure (each differs here: neither is proportional to it)."""
     from harness.report.summary import benefit_interval
 
+    f, paths = synthetic()
+    f["energy_corrected_mean_power_w"] = f["mean_power_w"] - f.initial_heading_deg / 45.0
+    f["shaft_mean_power_w"] = 2.0 * f["mean_power_w"] + f.initial_heading_deg / 30.0
+    s = summarize_by(f, paths)
+    row = s[(s.model == "jsbsim") & (s.sweep_point == 1) & (s.strategy == "both")].iloc[0]
     sel = (f.model == "jsbsim") & (f.sweep_point == 1)
     by = {k: f[sel & (f.strategy == k)].sort_values("initial_heading_deg") for k in ("reference", "both")}
     want = benefit_interval(by["both"].mean_power_w, by["reference"].mean_power_w)
-    other = benefit_interval(by["both"].energy_corrected_mean_power_w, by["reference"].energy_corrected_mean_power_w)
-    assert abs(other[2] - want[2]) > 1e-6  # the two measures' intervals are told apart
+    for other in ("energy_corrected_mean_power_w", "shaft_mean_power_w"):
+        assert abs(benefit_interval(by["both"][other], by["reference"][other])[2] - want[2]) > 1e-3
     assert (row.benefit_ci_low_pct, row.benefit_ci_high_pct) == pytest.approx(want[1:], rel=1e-12)
+    assert row.benefit_ci_low_pct < row.benefit_pct < row.benefit_ci_high_pct
 
 
 def test_pairwise_complete_failures(summarize_by):
