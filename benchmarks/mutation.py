@@ -3,6 +3,7 @@
     python benchmarks/mutation.py guidance          # one module (see MODULES)
     python benchmarks/mutation.py guidance --max-children 1 --tests tests/test_guidance.py
     python benchmarks/mutation.py --list
+    python benchmarks/mutation.py jsbsim_plant --sample 200 --seed 1   # a random sample, with its interval
 
 mutmut 3 copies the tree into ``mutants/`` and reads its configuration from ``[tool.mutmut]`` in
 pyproject.toml. To measure one module with only the tests that guard it, this script copies the
@@ -23,6 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import random
 import re
 import shutil
 import subprocess
@@ -71,7 +73,12 @@ MODULES: dict[str, tuple[str, list[str]]] = {
          "tests/test_sensing.py::test_the_loop_gives_the_law_the_measurements_and_ticks_the_sensors_once_a_period"],
     ),  # fmt: skip
     "summary": ("harness/report/summary.py", ["tests/test_summary.py"]),
-    "jsbsim_plant": ("harness/plants/jsbsim/plant.py", ["tests/test_jsbsim_plant.py"]),
+    "jsbsim_plant": (
+        "harness/plants/jsbsim/plant.py",
+        ["tests/test_jsbsim_plant.py", "tests/test_jsbsim_health.py", "tests/test_jsbsim_modes.py",
+         "tests/test_jsbsim_guided.py", "tests/test_plant_contract.py", "tests/test_real_air_plants.py",
+         "tests/test_physics_assertions.py", "tests/test_energy_budget.py"],
+    ),  # fmt: skip
 }
 
 SECTION = re.compile(r"^\[tool\.mutmut\]\n(?:(?!^\[).*\n?)*", re.MULTILINE)
@@ -133,6 +140,31 @@ def score(work: Path) -> dict[str, object]:
     }
 
 
+def sample_mutants(work: Path, env: dict[str, str], n: int, seed: int) -> list[str]:
+    """Names of n mutants drawn uniformly (without replacement, seeded) from all that mutmut makes
+    of the module: it generates them with a run that selects none, then lists them."""
+    subprocess.run([*MUTMUT_RUN, "run", "no-mutant-has-this-name"], cwd=work, env=env,
+                   check=False, capture_output=True)  # fmt: skip
+    out = subprocess.run([*MUTMUT, "results", "--all", "true"], cwd=work, env=env,
+                         capture_output=True, text=True).stdout  # fmt: skip
+    names = sorted(line.rsplit(":", 1)[0].strip() for line in out.splitlines() if "__mutmut_" in line)
+    if n > len(names):
+        raise SystemExit(f"--sample {n}: the module has only {len(names)} mutants")
+    return sorted(random.Random(seed).sample(names, n))
+
+
+def sample_interval(res: dict[str, object], n: int, seed: int) -> dict[str, object]:
+    """The sample's score with its 95 % Wilson interval for the whole module's score."""
+    from scipy.stats import binomtest  # noqa: PLC0415
+
+    counts: dict[str, int] = res["counts"]  # type: ignore[assignment]
+    killed = counts.get("killed", 0) + counts.get("timeout", 0)
+    tested = killed + counts.get("survived", 0) + counts.get("no tests", 0)
+    ci = binomtest(killed, tested).proportion_ci(0.95, method="wilson") if tested else None
+    return {"n": n, "seed": seed, "tested": tested, "killed": killed,
+            "ci95_pct": [round(100 * ci.low, 1), round(100 * ci.high, 1)] if ci else None}  # fmt: skip
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("module", nargs="?", choices=sorted(MODULES))
@@ -141,6 +173,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--mutants", nargs="*", default=[], metavar="GLOB",
                     help="only these mutants (mutmut names, fnmatch globs), e.g. "
                          "'harness.plants.jsbsim.plant.xǁJSBSimPlantǁ_check__mutmut_*'")  # fmt: skip
+    ap.add_argument("--sample", type=int, default=0, metavar="N",
+                    help="a uniform random sample of N of the module's mutants (see --seed), scored with "
+                         "its 95 %% Wilson interval: for modules whose every mutant takes hours")
+    ap.add_argument("--seed", type=int, default=0, help="seed of --sample (default 0)")
     ap.add_argument("--list", action="store_true", help="list the modules and their tests")
     ap.add_argument("--report-only", action="store_true", help="print the score of a finished run")
     a = ap.parse_args(argv)
@@ -154,6 +190,8 @@ def main(argv: list[str] | None = None) -> int:
         work = prepare(a.module, tests)
         env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # import the mutants, not the tree
         env["NUMBA_CACHE_DIR"] = str(work / ".numba-cache")
+        if a.sample:
+            a.mutants = sample_mutants(work, env, a.sample, a.seed)
         subprocess.run(
             ["nice", "-n", "19", *MUTMUT_RUN, "run", "--max-children", str(a.max_children), *a.mutants],
             cwd=work,
@@ -161,6 +199,8 @@ def main(argv: list[str] | None = None) -> int:
             check=False,
         )
     res = score(work)
+    if a.sample:
+        res["sample"] = sample_interval(res, a.sample, a.seed)
     commit_file = work / "commit.txt"  # the commit the copy was taken from (the measured code and tests)
     commit = commit_file.read_text().strip() if commit_file.is_file() else "unknown"
     load = Path("/proc/loadavg").read_text().split()[:3] if Path("/proc/loadavg").is_file() else []
