@@ -444,6 +444,22 @@ def test_benefit_axis_is_symlog_only_when_a_tail_hides_the_peak():
     assert symlog_threshold(pd.Series([np.nan])) is None
 
 
+def test_symlog_benefit_ticks_read_as_percentages():
+    """On the symmetric-log axis the ticks read 1, −1, −10 (percent), not 10⁰ and −10¹."""
+    from matplotlib.figure import Figure
+
+    from harness.report.figures import symlog_benefit_axis
+
+    fig = Figure()
+    ax = fig.add_subplot()
+    ax.plot([0, 1, 2], [3.8, -40.0, 0.5])
+    symlog_benefit_axis(ax, 4.0)
+    fig.canvas.draw()
+    labels = {t.get_text().replace("\N{MINUS SIGN}", "-") for t in ax.get_yticklabels()}
+    assert ax.get_yscale() == "symlog"
+    assert {"-10", "-1", "0", "1"} <= labels and not any("^" in t or "$" in t for t in labels), labels
+
+
 def test_pointmass_only_run_gets_a_short_study_report(tmp_path):
     """No 6-DOF model: a study report (benefits with intervals, claims, provenance), the run's own
     benefit figure embedded, nothing flown and no fidelity sections."""

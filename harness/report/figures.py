@@ -24,7 +24,7 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.ticker import NullFormatter
+from matplotlib.ticker import FuncFormatter, NullFormatter
 
 from harness.names import JSBSIM, JSBSIM_VARIANTS, POINTMASS, POINTMASS_VARIANT, REFERENCE, STRATEGIES
 from harness.report.render import fmt_sweep_value
@@ -378,7 +378,7 @@ def _benefit_vs(
         ax = axes[k // ncols][k % ncols]
         _series_plot(ax, _select(data, combo), path, "benefit_pct")
         if linthresh is not None:
-            ax.set_yscale("symlog", linthresh=linthresh, linscale=2.0)
+            symlog_benefit_axis(ax, linthresh)
         ax.axhline(0, color="0.3", lw=0.8)
         ax.grid(True, which="both", alpha=0.3)
         _xaxis(ax, path, data[path].unique())
@@ -412,6 +412,13 @@ def symlog_threshold(benefits: pd.Series) -> float | None:
     if float(b.min()) >= -3.0 * peak:
         return None
     return float(math.ceil(peak))
+
+
+def symlog_benefit_axis(ax: Axes, linthresh: float) -> None:
+    """A symmetric-log benefit axis [%], linear within ±linthresh, its ticks labelled as plain
+    percentages (1, 10, −100; matplotlib's default writes 10⁰ for 1 %)."""
+    ax.set_yscale("symlog", linthresh=linthresh, linscale=2.0)
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
 
 
 def benefit_figures(bt: pd.DataFrame, paths: list[str], out: Path) -> list[Path]:
