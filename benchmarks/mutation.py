@@ -81,6 +81,14 @@ MODULES: dict[str, tuple[str, list[str]]] = {
     ),  # fmt: skip
 }
 
+#: tests left out of a module's selection: a test that imports the mutated package in a fresh
+#: subprocess cannot run under mutmut's stats pass (the child has no mutmut configuration)
+DESELECT: dict[str, list[str]] = {
+    "jsbsim_plant": [
+        "tests/test_jsbsim_plant.py::test_a_flight_does_not_depend_on_the_flights_flown_before_it_in_the_process"
+    ],
+}
+
 SECTION = re.compile(r"^\[tool\.mutmut\]\n(?:(?!^\[).*\n?)*", re.MULTILINE)
 
 
@@ -107,6 +115,8 @@ def prepare(key: str, tests: list[str]) -> Path:
         'also_copy = ["aircraft/", "experiments/", "benchmarks/"]\n'
         f"tests_dir = {_toml_list(tests)}\n"
     )
+    if DESELECT.get(key):
+        section += f"pytest_add_cli_args = {_toml_list([a for t in DESELECT[key] for a in ('--deselect', t)])}\n"
     pyproject = (work / "pyproject.toml").read_text()
     pyproject = SECTION.sub("", pyproject).rstrip("\n") + "\n\n" + section
     (work / "pyproject.toml").write_text(pyproject)
