@@ -445,7 +445,8 @@ def test_benefit_axis_is_symlog_only_when_a_tail_hides_the_peak():
 
 
 def test_symlog_benefit_ticks_read_as_percentages():
-    """On the symmetric-log axis the ticks read 1, −1, −10 (percent), not 10⁰ and −10¹."""
+    """On the symmetric-log axis (linear within ±4 %) the ticks read 2, 4, −10 (percent): the
+    linear range has its own ticks, and none is written 10⁰ or −10¹."""
     from matplotlib.figure import Figure
 
     from harness.report.figures import symlog_benefit_axis
@@ -457,7 +458,7 @@ def test_symlog_benefit_ticks_read_as_percentages():
     fig.canvas.draw()
     labels = {t.get_text().replace("\N{MINUS SIGN}", "-") for t in ax.get_yticklabels()}
     assert ax.get_yscale() == "symlog"
-    assert {"-10", "-1", "0", "1"} <= labels and not any("^" in t or "$" in t for t in labels), labels
+    assert {"-10", "-4", "-2", "0", "2"} <= labels and "1" not in labels and not any("^" in t or "$" in t for t in labels), labels
 
 
 def test_pointmass_only_run_gets_a_short_study_report(tmp_path):

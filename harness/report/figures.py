@@ -24,7 +24,7 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.ticker import FuncFormatter, NullFormatter
+from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
 
 from harness.names import JSBSIM, JSBSIM_VARIANTS, POINTMASS, POINTMASS_VARIANT, REFERENCE, STRATEGIES
 from harness.report.render import fmt_sweep_value
@@ -415,9 +415,13 @@ def symlog_threshold(benefits: pd.Series) -> float | None:
 
 
 def symlog_benefit_axis(ax: Axes, linthresh: float) -> None:
-    """A symmetric-log benefit axis [%], linear within ±linthresh, its ticks labelled as plain
-    percentages (1, 10, −100; matplotlib's default writes 10⁰ for 1 %)."""
+    """A symmetric-log benefit axis [%], linear within ±linthresh: ticks at 0, ±linthresh/2 and
+    ±linthresh in the linear range and at the decades beyond, labelled as plain percentages
+    (2, 4, −10; matplotlib's default would put 10⁰ inside the linear range and write it so)."""
     ax.set_yscale("symlog", linthresh=linthresh, linscale=2.0)
+    linear = [k * linthresh / 2.0 for k in range(-2, 3)]
+    decades = [s * 10.0**e for e in range(0, 5) for s in (-1.0, 1.0) if 10.0**e > linthresh]
+    ax.yaxis.set_major_locator(FixedLocator(sorted(linear + decades)))
     ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
 
 
