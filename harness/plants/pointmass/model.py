@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from types import ModuleType
-from typing import TypeAlias, cast
+from typing import NamedTuple, TypeAlias, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -50,6 +50,28 @@ WindGradient: TypeAlias = tuple[Array, Array, float | Array, float | Array] | tu
 WindFn: TypeAlias = Callable[
     [Array, Array, Array, float], tuple[float | Array, float | Array, float | Array, WindGradient | None]
 ]
+
+class _Lift(NamedTuple):
+    """What :meth:`PointMassPlant._lift` gives (normalized, arrays (n,) or scalars): airspeed,
+    sin/cos γ, wind, path rates, the wind-rate terms, ρ̄V̄², the saturated lift per weight."""
+
+    v: Array
+    sg: Array
+    cg: Array
+    wx: float | Array
+    wy: float | Array
+    wh: float | Array
+    xd: Array
+    yd: Array
+    hd: Array
+    wv: float | Array
+    wpsi: float | Array
+    wgam: float | Array
+    q: Array
+    n_h: Array
+    n_v: Array
+    lift: Array
+
 
 # rows of the stacked state array
 _V, _PSI, _GAM, _X, _Y, _H, _E = range(7)
@@ -208,10 +230,10 @@ class PointMassPlant(Plant):
         return kern, (f(np.asarray(m0) / vn, n), f(ax, n), f(ay, n), f(om, n), f(sx, n), f(sy, n))
 
     # ------------------------------------------------------------- dynamics
-    def _controls_and_rates(
-        self, y: Array, tb: float
-    ) -> tuple[Array, Array, Array, Array, tuple[float | Array, float | Array, float | Array]]:
-        """Evaluate tracking laws, saturations and state derivatives at normalized state y."""
+    def _lift(self, y: Array, tb: float) -> _Lift:
+        """The tracking laws and saturations (1)-(3) at normalized state y: the lift per weight
+        (N_h, N_v) and what the rates reuse. The bank angle of :meth:`state` is arctan2(N_h, N_v)
+        from this alone (no drag, power or rates)."""
         v, psi, gam, xb, yb, hb = y[_V], y[_PSI], y[_GAM], y[_X], y[_Y], y[_H]
         sp, cp = np.sin(psi), np.cos(psi)
         sg, cg = np.sin(gam), np.cos(gam)
@@ -269,6 +291,13 @@ class PointMassPlant(Plant):
             n_v = np.where(lift > 0, n_v * scale, lmin)
             n_h = n_h * scale
             lift = np.hypot(n_h, n_v)
+        return _Lift(v, sg, cg, wx, wy, wh, xd, yd, hd, wv, wpsi, wgam, q, n_h, n_v, lift)
+
+    def _controls_and_rates(
+        self, y: Array, tb: float
+    ) -> tuple[Array, Array, Array, Array, tuple[float | Array, float | Array, float | Array]]:
+        """Evaluate tracking laws, saturations and state derivatives at normalized state y."""
+        v, sg, cg, wx, wy, wh, xd, yd, hd, wv, wpsi, wgam, q, n_h, n_v, lift = self._lift(y, tb)
         cl = lift / q
         drag = q * (self._cd0 + self._k * cl * cl)
         thrust = -self._kv * (v - self._vc) + drag + sg + wv
@@ -326,7 +355,7 @@ class PointMassPlant(Plant):
 
     def state(self) -> PlantState:
         y, L, vn = self._y, self.norm.length_m, self.norm.v_n_mps
-        _, _, _, mu, _ = self._controls_and_rates(y, self._t)
+        lift = self._lift(y, self._t)
         return PlantState(
             t_s=np.full(self._n, self._t * self.norm.time_s),
             x_east_m=y[_X] * L,
@@ -335,7 +364,7 @@ class PointMassPlant(Plant):
             airspeed_mps=y[_V] * vn,
             heading_rad=y[_PSI].copy(),
             flight_path_rad=y[_GAM].copy(),
-            bank_rad=mu,
+            bank_rad=np.arctan2(lift.n_h, lift.n_v),
         )
 
     def command(self, airspeed_mps: Array, heading_rad: Array, altitude_m: Array) -> None:
