@@ -213,3 +213,31 @@ def test_compiled_budget_rows_do_not_feed_back_into_the_state(vehicle, rho):
     assert pb.energy_budget_j() is None and pa.energy_budget_j() is not None
     np.testing.assert_array_equal(a.mean_power_w, b.mean_power_w)
     np.testing.assert_array_equal(pa._y[:7], pb._y)
+
+
+def test_compiled_state_banks_as_the_numpy_laws(vehicle, rho):
+    """state() of the compiled plant takes the bank angle from the kernel's last evaluation of the
+    laws: at the final state and the commands flown, within the sin/cos ulp of the numpy laws
+    (:meth:`PointMassPlant._lift`), in turns of both signs, level and climbing flights; new
+    commands at the same state bank as the numpy laws with them."""
+    n = 96
+    rng = np.random.default_rng(11)
+    wind = SinusoidalWind(9.5, 90.0, 0.5, 0.5, rng.uniform(3e-4, 6e-2, n))
+    p = PointMassPlant(n, wind, vehicle, rho, 0.2, backend="compiled")
+    v_star = vehicle.endurance_speed_mps(rho)
+    p.reset(InitialConditions.broadcast(n, x_east_m=rng.uniform(-2e3, 2e3, n), y_north_m=0.0, altitude_m=0.0,
+                                        airspeed_mps=v_star, heading_rad=rng.uniform(0.0, 2 * math.pi, n)))  # fmt: skip
+    p.command(rng.uniform(20.0, 40.0, n), rng.uniform(-3.0, 3.0, n), 0.0)
+    p.advance(4.0)
+
+    def numpy_bank():
+        lift = p._lift(p._y, p._t)
+        return np.arctan2(lift.n_h, lift.n_v)
+
+    bank = p.state().bank_rad
+    assert (bank > 0.1).any() and (bank < -0.1).any() and (p._y[2] != 0.0).any()
+    np.testing.assert_allclose(bank, numpy_bank(), rtol=0, atol=1e-15)
+    p.command(rng.uniform(20.0, 40.0, n), rng.uniform(-3.0, 3.0, n), 0.0)  # same state, new commands
+    again = p.state().bank_rad
+    np.testing.assert_allclose(again, numpy_bank(), rtol=0, atol=1e-15)
+    assert np.abs(again - bank).max() > 0.1

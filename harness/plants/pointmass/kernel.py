@@ -145,8 +145,9 @@ def _rates(v, psi, gam, xb, yb, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0
     ``level`` (a constant at each call site) takes γ = 0: sin γ = 0 and cos γ = 1, bitwise what
     :func:`sincos` returns at γ = +0, so for a flight with γ = 0 it is the same computation.
     ``with_clmin`` (a constant too) compiles the C_Lmin saturation in, needed only if C_Lmin > 0.
-    The last five values are the budget's integrands (parasitic, induced, V V', V sin γ, V W_V',
-    :meth:`PointMassPlant._controls_and_rates`); where no caller stores them LLVM drops them.
+    Then the budget's five integrands (parasitic, induced, V V', V sin γ, V W_V',
+    :meth:`PointMassPlant._controls_and_rates`) and the saturated lift per weight (N_h, N_v) of
+    the bank angle; where no caller stores them LLVM drops them.
     """
     sp, cp = sincos(psi)
     if level:
@@ -204,7 +205,7 @@ def _rates(v, psi, gam, xb, yb, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0
     vdot = p / v - drag - sg - wv
     qv = q * v
     return (vdot, (n_h - wpsi) / (v * cg), (n_v - cg + wgam) / v, xd, yd, hd, p,
-            qv * cd0, qv * (k * cl * cl), v * vdot, v * sg, v * wv)  # fmt: skip
+            qv * cd0, qv * (k * cl * cl), v * vdot, v * sg, v * wv, n_h, n_v)  # fmt: skip
 
 
 # the scratch buffer, rows BLOCK apart: 7 states, 9 per-flight parameters, 5 energy-budget
@@ -238,24 +239,24 @@ def _pass(buf, nb, rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax, clmin, pmin, pmax
         vc, psic, gamc = buf[7 * B + i], buf[8 * B + i], buf[9 * B + i]
         m0, ax, ay = buf[10 * B + i], buf[11 * B + i], buf[12 * B + i]
         om, sx, sy = buf[13 * B + i], buf[14 * B + i], buf[15 * B + i]
-        a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = _rates(
+        a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, _, _ = _rates(
             s0, s1, s2, s3, s4, vc, psic, gamc, m0, ax, ay, om, sx, sy,
             rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax, clmin, pmin, pmax, level, with_clmin,
         )  # fmt: skip
         g2 = s2 + hh * a2
-        b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = _rates(
+        b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11, _, _ = _rates(
             s0 + hh * a0, s1 + hh * a1, g2, s3 + hh * a3, s4 + hh * a4,
             vc, psic, gamc, m0, ax, ay, om, sx, sy,
             rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax, clmin, pmin, pmax, level, with_clmin,
         )  # fmt: skip
         g3 = s2 + hh * b2
-        c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = _rates(
+        c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11, _, _ = _rates(
             s0 + hh * b0, s1 + hh * b1, g3, s3 + hh * b3, s4 + hh * b4,
             vc, psic, gamc, m0, ax, ay, om, sx, sy,
             rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax, clmin, pmin, pmax, level, with_clmin,
         )  # fmt: skip
         g4 = s2 + h * c2
-        d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11 = _rates(
+        d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11, _, _ = _rates(
             s0 + h * c0, s1 + h * c1, g4, s3 + h * c3, s4 + h * c4,
             vc, psic, gamc, m0, ax, ay, om, sx, sy,
             rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax, clmin, pmin, pmax, level, with_clmin,
@@ -307,9 +308,10 @@ def _pass(buf, nb, rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax, clmin, pmin, pmax
 
 @njit(cache=True, error_model="numpy", forceinline=True)
 def _advance(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax,
-             clmin, pmin, pmax, h, steps, with_clmin, budget):  # fmt: skip
+             clmin, pmin, pmax, h, steps, bank, with_clmin, budget):  # fmt: skip
     """Blocks of BLOCK flights: copy in, ``steps`` steps (level pass, general pass for the rest
-    if any), copy out. With ``budget`` y has 7 + N_BUDGET rows, the last the budget integrals."""
+    if any), the bank angle at the final state into ``bank`` (n,), copy out. With ``budget`` y has
+    7 + N_BUDGET rows, the last the budget integrals."""
     n = y.shape[1]
     B = BLOCK
     buf = np.empty(_NBUF * B)
@@ -353,6 +355,12 @@ def _advance(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, k
                 if budget:
                     for r in range(_BUDGET, _NROWS):
                         buf[r * B + idx[j]] = other[r * B + j]
+        for i in range(nb):  # the laws once more at the final state (general pass): its bank angle
+            rt = _rates(buf[i], buf[B + i], buf[2 * B + i], buf[3 * B + i], buf[4 * B + i],
+                        buf[7 * B + i], buf[8 * B + i], buf[9 * B + i], buf[10 * B + i], buf[11 * B + i],
+                        buf[12 * B + i], buf[13 * B + i], buf[14 * B + i], buf[15 * B + i],
+                        rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax, clmin, pmin, pmax, False, with_clmin)  # fmt: skip
+            bank[start + i] = math.atan2(rt[12], rt[13])
         for i in range(nb):
             for r in range(7):
                 y[r, start + i] = buf[r * B + i]
@@ -363,40 +371,42 @@ def _advance(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, k
 
 @njit(cache=True, error_model="numpy")
 def _advance_clmin0(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, kgam, tan_mu,
-                    clmax, clmin, pmin, pmax, h, steps):  # fmt: skip
+                    clmax, clmin, pmin, pmax, h, steps, bank):  # fmt: skip
     _advance(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax,
-             clmin, pmin, pmax, h, steps, False, False)  # fmt: skip
+             clmin, pmin, pmax, h, steps, bank, False, False)  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")
 def _advance_clmin(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, kgam, tan_mu,
-                   clmax, clmin, pmin, pmax, h, steps):  # fmt: skip
+                   clmax, clmin, pmin, pmax, h, steps, bank):  # fmt: skip
     _advance(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax,
-             clmin, pmin, pmax, h, steps, True, False)  # fmt: skip
+             clmin, pmin, pmax, h, steps, bank, True, False)  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")
 def _advance_clmin0_budget(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, kgam, tan_mu,
-                           clmax, clmin, pmin, pmax, h, steps):  # fmt: skip
+                           clmax, clmin, pmin, pmax, h, steps, bank):  # fmt: skip
     _advance(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax,
-             clmin, pmin, pmax, h, steps, False, True)  # fmt: skip
+             clmin, pmin, pmax, h, steps, bank, False, True)  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")
 def _advance_clmin_budget(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, kgam, tan_mu,
-                          clmax, clmin, pmin, pmax, h, steps):  # fmt: skip
+                          clmax, clmin, pmin, pmax, h, steps, bank):  # fmt: skip
     _advance(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, kgam, tan_mu, clmax,
-             clmin, pmin, pmax, h, steps, True, True)  # fmt: skip
+             clmin, pmin, pmax, h, steps, bank, True, True)  # fmt: skip
 
 
 def advance_wind_field(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, kv, kpsi, kgam, tan_mu,
-                       clmax, clmin, pmin, pmax, h, steps, budget=False):  # fmt: skip
+                       clmax, clmin, pmin, pmax, h, steps, budget=False, bank=None):  # fmt: skip
     """Advance state y (7, n) in place by ``steps`` RK4 steps of normalized size h.
 
     Arrays (n,): commands vc, psic, gamc and wind parameters m0, ax, ay, om, sx, sy (see the
     module docstring); the rest scalars. The C_Lmin saturation is compiled only if C_Lmin > 0.
     With ``budget`` y is (7 + N_BUDGET, n): rows 7.. are the energy budget's integrals (normalized
     energies: parasitic drag, induced drag, ∫V V', ∫V sin γ, ∫V W_V'), advanced in place too.
+    ``bank`` (n,), if given, receives the bank angle arctan2(N_h, N_v) (rad) of the tracking laws
+    at the final state and the same commands.
     """
     if budget:
         if y.shape[0] != 7 + N_BUDGET:
@@ -405,7 +415,8 @@ def advance_wind_field(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, rho, cd0, k, k
     else:
         fn = _advance_clmin if clmin > 0.0 else _advance_clmin0
     fn(y, vc, psic, gamc, m0, ax, ay, om, sx, sy, float(rho), float(cd0), float(k), float(kv), float(kpsi),
-       float(kgam), float(tan_mu), float(clmax), float(clmin), float(pmin), float(pmax), float(h), int(steps))  # fmt: skip
+       float(kgam), float(tan_mu), float(clmax), float(clmin), float(pmin), float(pmax), float(h), int(steps),
+       np.empty(y.shape[1]) if bank is None else bank)  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")

@@ -160,6 +160,7 @@ class PointMassPlant(Plant):
         self._psic = np.zeros(self._n)
         self._hc_m = np.zeros(self._n)
         self._gamc = np.zeros(self._n)  # the paper holds γ_c = 0 (no altitude feedback)
+        self._bank: Array | None = None  # the kernel's bank angle at this state and these commands
 
     # ------------------------------------------------------------------ wind
     def _make_wind_fn(self, wind: WindField) -> WindFn:
@@ -352,10 +353,18 @@ class PointMassPlant(Plant):
         self._vc = y[_V].copy()
         self._psic = y[_PSI].copy()
         self._hc_m = np.asarray(initial.altitude_m, float).copy()
+        self._bank = None
 
     def state(self) -> PlantState:
+        """The state in SI; the bank angle is that of the tracking laws at this state and the
+        current commands: from the compiled kernel when it flew the last step with them (within
+        its sin/cos's few ulp of the numpy laws), else from :meth:`_lift`."""
         y, L, vn = self._y, self.norm.length_m, self.norm.v_n_mps
-        lift = self._lift(y, self._t)
+        if self._bank is not None:
+            bank = self._bank.copy()
+        else:
+            lift = self._lift(y, self._t)
+            bank = np.arctan2(lift.n_h, lift.n_v)
         return PlantState(
             t_s=np.full(self._n, self._t * self.norm.time_s),
             x_east_m=y[_X] * L,
@@ -364,13 +373,14 @@ class PointMassPlant(Plant):
             airspeed_mps=y[_V] * vn,
             heading_rad=y[_PSI].copy(),
             flight_path_rad=y[_GAM].copy(),
-            bank_rad=np.arctan2(lift.n_h, lift.n_v),
+            bank_rad=bank,
         )
 
     def command(self, airspeed_mps: Array, heading_rad: Array, altitude_m: Array) -> None:
         self._vc = np.broadcast_to(np.asarray(airspeed_mps, float) / self.norm.v_n_mps, (self._n,)).copy()
         self._psic = np.broadcast_to(np.asarray(heading_rad, float), (self._n,)).copy()
         self._hc_m = np.broadcast_to(np.asarray(altitude_m, float), (self._n,)).copy()
+        self._bank = None  # new commands, new bank
 
     def advance(self, duration_s: float) -> None:
         steps = round(duration_s / self._step_s)
@@ -381,14 +391,16 @@ class PointMassPlant(Plant):
             kern, wind_args = self._kernel
             n = self._n
             y = np.ascontiguousarray(self._y)
+            bank = np.empty(n)
             kern.advance_wind_field(
                 y, kern.full(self._vc, n), kern.full(self._psic, n), kern.full(self._gamc, n), *wind_args,
                 self._rho, self._cd0, self._k, self._kv, self._kpsi, self._kgam, self._tan_mu,
-                self._clmax, self._clmin, self._pmin, self._pmax, h, steps, budget=self._budget,
+                self._clmax, self._clmin, self._pmin, self._pmax, h, steps, budget=self._budget, bank=bank,
             )  # fmt: skip
-            self._y, self._t = y, self._t + steps * h
+            self._y, self._t, self._bank = y, self._t + steps * h, bank
             return
         y, t = self._y, self._t
+        self._bank = None
         for _ in range(steps):
             y = self._rk4(y, t, h)
             t += h
