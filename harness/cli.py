@@ -232,19 +232,20 @@ def _check_run_dir(out: Path, exp: Experiment) -> None:
             )
 
 
-def _run_outputs(exp: Experiment, results: pd.DataFrame, out: Path) -> list[Path]:
-    """flights.parquet, summary.csv and the benefit figures of a finished run."""
+def _run_outputs(exp: Experiment, results: pd.DataFrame, out: Path) -> tuple[list[Path], pd.DataFrame]:
+    """flights.parquet, summary.csv and the benefit figures of a finished run; returns the figures
+    and the summary of the flights (before the bound's columns), which the report reuses."""
     from harness.report.figures import plot_benefit  # noqa: PLC0415
     from harness.report.summary import summarize  # noqa: PLC0415
 
     rundir.write_parquet(out / "flights.parquet", results)
-    summary = summarize(results, exp.sweep_paths())
+    summary = flights_summary = summarize(results, exp.sweep_paths())
     if exp.evaluation.bound:
         from harness.study.bound import add_bound  # noqa: PLC0415
 
         summary = add_bound(exp, results, summary, out, log=lambda m: print(m, file=sys.stderr))
     rundir.write_atomic(out / "summary.csv", lambda p: summary.to_csv(p, index=False))
-    return plot_benefit(summary, exp.sweep_paths(), out)
+    return plot_benefit(summary, exp.sweep_paths(), out), flights_summary
 
 
 def _print_outputs(exp: Experiment, results: pd.DataFrame, wall_s: float, out: Path, figures: list[Path]) -> None:
@@ -280,14 +281,15 @@ def cmd_run(args: argparse.Namespace) -> int:
             out, exp, args.file, argv, resume=args.resume, workers=workers, scheduler=scheduler,
             n_sweep_points=len(exp.sweep_points()), n_flights=len(flights),
         )  # fmt: skip
-        code = _fly(args, exp, flights, out, manifest, workers, scheduler, run_flights)
+        code, summary = _fly(args, exp, flights, out, manifest, workers, scheduler, run_flights)
         if code == EXIT_OK and not getattr(args, "no_report", False):
-            code = _report_after_run(out, workers)  # under the lock too: it writes into the directory
+            code = _report_after_run(out, workers, summary)  # under the lock too: it writes into the directory
     return code
 
 
 def _fly(args: argparse.Namespace, exp: Experiment, flights: Any, out: Path, manifest: rundir.Manifest,
-         workers: int | None, scheduler: str | None, run_flights: Any) -> int:  # fmt: skip
+         workers: int | None, scheduler: str | None, run_flights: Any) -> tuple[int, pd.DataFrame | None]:  # fmt: skip
+    """Fly the run and write its outputs: the exit code and the flights' summary (None unless complete)."""
     from harness.study.progress import Progress  # noqa: PLC0415
 
     progress = Progress(bar=False if args.no_progress else None)
@@ -297,7 +299,7 @@ def _fly(args: argparse.Namespace, exp: Experiment, flights: Any, out: Path, man
             progress=progress, log=warn,
         )  # fmt: skip
         progress.close()
-        figures = _run_outputs(exp, results, out)
+        figures, summary = _run_outputs(exp, results, out)
     except KeyboardInterrupt:
         progress.close()
         manifest.finish("interrupted")
@@ -305,7 +307,7 @@ def _fly(args: argparse.Namespace, exp: Experiment, flights: Any, out: Path, man
             f"harness: interrupted: kept {out}/ (experiment.yaml, manifest.json and the flights the runner "
             f"finished); continue with: harness run {args.file} --out {out} --resume"
         )
-        return EXIT_INTERRUPTED
+        return EXIT_INTERRUPTED, None
     except BaseException as e:
         progress.close()
         manifest.finish("failed", error=f"{type(e).__name__}: {e}"[:500])
@@ -313,16 +315,18 @@ def _fly(args: argparse.Namespace, exp: Experiment, flights: Any, out: Path, man
     n_failed = int((results["status"] != "ok").sum())
     manifest.finish("complete", n_failed=n_failed, outputs=[*rundir.OUTPUTS, *(p.name for p in figures)])
     _print_outputs(exp, results, manifest.data["wall_time_s"], out, figures)
-    return EXIT_OK
+    return EXIT_OK, summary
 
 
-def _report_after_run(out: Path, workers: int | None) -> int:
-    """Build the report of a finished run; a failure is a warning (the run's files are written)."""
+def _report_after_run(out: Path, workers: int | None, summary: pd.DataFrame | None = None) -> int:
+    """Build the report of a finished run (``summary``: its flights' summary, not computed twice);
+    a failure is a warning (the run's files are written)."""
     try:
         from harness.report.build import build_report  # noqa: PLC0415
 
         rep = build_report(
-            out, workers=1 if workers is None else workers, log=lambda m: print(m, file=sys.stderr)
+            out, workers=1 if workers is None else workers, log=lambda m: print(m, file=sys.stderr),
+            summary=summary,
         )
     except KeyboardInterrupt:
         print(

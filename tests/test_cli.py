@@ -270,3 +270,28 @@ def test_progress_bar_redraws_at_most_5_per_second():
     draws = s.getvalue().count("\r")
     assert draws <= 1 + 5 + 2
     assert "[" + "#" * 28 + "]" in s.getvalue() and s.getvalue().endswith("\n")
+
+
+def test_run_report_reuses_the_runs_summary(tmp_path, fake_runner, monkeypatch):
+    """The report after ``harness run`` takes the summary the run just computed instead of
+    summarizing the flights again, and is the report ``harness report`` computes from
+    flights.parquet: the same benefit table and report text."""
+    from harness.report import build, metrics
+
+    calls = []
+    summarize = metrics.summarize
+
+    def counted(*a, **k):
+        calls.append(1)
+        return summarize(*a, **k)
+
+    monkeypatch.setattr(metrics, "summarize", counted)
+    out = tmp_path / "run"
+    assert cli.main(["run", str(QUICKSTART), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
+    assert calls == []
+    table = (out / "report" / "benefit_table.csv").read_text()
+    text = (out / "report.md").read_text()
+    build.build_report(out, log=lambda m: None)
+    assert calls == [1]
+    assert (out / "report" / "benefit_table.csv").read_text() == table
+    assert (out / "report.md").read_text() == text

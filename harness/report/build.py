@@ -223,19 +223,22 @@ def compute_report(
     attribution: bool = True,
     workers: int | None = 1,
     log: Callable[[str], None] = print,
+    summary: pd.DataFrame | None = None,
 ) -> GapReport:
     """Read a run directory, compute every table and the claims, fly (or reuse) the attribution and
     draw the figures into ``run_dir/report/``. :class:`ReportError` if it is not a run directory or
-    ``flight`` does not exist (then nothing is written)."""
+    ``flight`` does not exist (then nothing is written). ``summary``: the
+    :func:`~harness.report.summary.summarize` table of the run's flights when the caller has it
+    (``harness run`` just wrote them), else computed from flights.parquet."""
     t0 = time.monotonic()
     run = load_run(run_dir)
     if not run.sixdof_variants:
-        return _study_report(run, t0)
+        return _study_report(run, t0, summary)
     from harness.report import figures as rf  # noqa: PLC0415
 
     paths = run.sweep_paths
     tables: dict[str, pd.DataFrame] = {}
-    bt = tables["benefit_table"] = benefit_table(run.flights, paths)
+    bt = tables["benefit_table"] = benefit_table(run.flights, paths, summary)
     _available(run, tables)
     st = tables["stage_table"] = stage_table(bt, paths)
     pf = tables["paired_flights"] = paired_flights(run)
@@ -300,7 +303,7 @@ def _available(run: RunData, tables: dict[str, pd.DataFrame]) -> None:
         tables["available_benefit"] = available_table(run.flights, run.sweep_paths, pd.read_csv(run.root / "bound.csv"))
 
 
-def _study_report(run: RunData, t0: float) -> GapReport:
+def _study_report(run: RunData, t0: float, summary: pd.DataFrame | None = None) -> GapReport:
     """The short study report of a run without a 6-DOF model: benefits with their intervals, the
     energy budget's shares (if integrated), failed flights, claims, provenance; the benefit
     figures are the run's own (drawn only if the run has none). Fast: no flight, no matplotlib
@@ -309,7 +312,7 @@ def _study_report(run: RunData, t0: float) -> GapReport:
     out = run.root / REPORT_DIR
     out.mkdir(exist_ok=True)
     tables: dict[str, pd.DataFrame] = {}
-    bt = tables["benefit_table"] = benefit_table(run.flights, paths)
+    bt = tables["benefit_table"] = benefit_table(run.flights, paths, summary)
     _available(run, tables)
     tables["paired_flights"] = pd.DataFrame()
     if run.budget is not None:
@@ -354,9 +357,11 @@ def build_report(
     attribution: bool = True,
     workers: int | None = 1,
     log: Callable[[str], None] = print,
+    summary: pd.DataFrame | None = None,
 ) -> ReportResult:
-    """Write ``report.html``, ``report.md`` and ``report/`` into ``run_dir`` (see module doc)."""
+    """Write ``report.html``, ``report.md`` and ``report/`` into ``run_dir`` (see module doc);
+    ``summary`` as in :func:`compute_report`."""
     rep = compute_report(
-        run_dir, flight=flight, refly=refly, attribution=attribution, workers=workers, log=log
+        run_dir, flight=flight, refly=refly, attribution=attribution, workers=workers, log=log, summary=summary
     )
     return render_report(rep)

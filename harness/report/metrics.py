@@ -98,7 +98,10 @@ def _std(x: pd.Series) -> float:
 
 
 def _gap_spread(flights: pd.DataFrame) -> pd.DataFrame | None:
-    """Std (ddof 1), IQR and count of the per-heading gap per model/variant/sweep point/strategy."""
+    """Std (ddof 1), IQR and count of the per-heading gap per model/variant/sweep point/strategy;
+    None without a 6-DOF flight (no gap)."""
+    if not (flights["model"] != POINTMASS).any():
+        return None
     g = heading_gaps(flights)
     if not len(g):
         return None
@@ -150,13 +153,14 @@ def gap_resolved(bt: pd.DataFrame) -> pd.Series:
     return (lo > 0) | (hi < 0)
 
 
-def benefit_table(flights: pd.DataFrame, sweep_paths: list[str]) -> pd.DataFrame:
+def benefit_table(flights: pd.DataFrame, sweep_paths: list[str], summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """Mean power and benefit per model/variant/sweep point/strategy (as ``summary.csv``:
     pairwise-complete over headings), with the gap ΔB = B(6-DOF) − B(point-mass) at the same sweep
     point and strategy, and the spread of the per-heading gap (std, IQR, headings used), the
     benefit's 95 % interval (``benefit_ci_low_pct``, ``benefit_ci_high_pct``) and the gap's
-    (``gap_ci_low_pts``, ``gap_ci_high_pts``: ``gap_pct`` ± :func:`gap_intervals`)."""
-    s = summarize(flights, sweep_paths)
+    (``gap_ci_low_pts``, ``gap_ci_high_pts``: ``gap_pct`` ± :func:`gap_intervals`). ``summary``:
+    ``summarize(flights, sweep_paths)`` if the caller has it already (it is not modified)."""
+    s = summarize(flights, sweep_paths) if summary is None else summary
     cols = ["model", "variant", "sweep_point", *sweep_paths, "strategy", "mean_power_w", "benefit_pct",
             "benefit_ci_low_pct", "benefit_ci_high_pct", "shaft_mean_power_w", "shaft_benefit_pct",
             "n_flights", "n_failed", "n_paired"]  # fmt: skip

@@ -51,8 +51,8 @@ class RunData:
 
     @property
     def model_variants(self) -> list[tuple[str, str]]:
-        fl = self.flights
-        return list(dict.fromkeys(zip(fl["model"], fl["variant"], strict=True)))
+        fl = self.flights  # numpy arrays: iterating Arrow-backed string columns is ~10x slower
+        return list(dict.fromkeys(zip(fl["model"].to_numpy(), fl["variant"].to_numpy(), strict=True)))
 
     @property
     def sixdof_variants(self) -> list[str]:
