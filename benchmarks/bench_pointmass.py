@@ -29,7 +29,16 @@ flights on the idle Xeon, is a ratio of about 1.5. Its levers, each as a same-ru
   * run figures: :func:`harness.report.figures.plot_benefit` against the same figures with
     matplotlib's automatic title placement (``set_title`` without a position);
   * wind sample: :meth:`SinusoidalWind.sample` against the generic
-    :meth:`WindField.sample` (velocity and Jacobian evaluated separately), 3744 flights.
+    :meth:`WindField.sample` (velocity and Jacobian evaluated separately), 3744 flights;
+  * state(): :meth:`PointMassPlant.state` after a compiled advance (the bank angle from the
+    kernel's last evaluation of the laws) against the bank angle from the whole numpy right-hand
+    side (what it did before), 3744 flights;
+  * report: :func:`harness.report.build.build_report` on the end-to-end run's directory with the
+    run's summary (what ``harness run`` passes) against summarizing the flights again; the
+    model/variant pairs of the flights from numpy arrays against iterating the Arrow columns.
+
+The kernel alone (the CPU time inside :func:`advance_wind_field` while the bare flights fly, no
+loop, law or wind sample) is printed in ns per flight-step, in both modes.
 
     python benchmarks/bench_pointmass.py [--baseline-points N] [--levers] [--budget-points N]
     python benchmarks/bench_pointmass.py --end-to-end [--cpu N]
@@ -47,6 +56,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -96,6 +106,29 @@ def timed(fn, *args, **kw):
     t0 = time.perf_counter()
     out = fn(*args, **kw)
     return out, time.perf_counter() - t0
+
+
+def kernel_timed(fn, *args, **kw):
+    """``fn(*args, **kw)`` and the CPU seconds (process time) spent inside the compiled kernel's
+    :func:`advance_wind_field` calls meanwhile (the kernel alone: no loop, law or wind sample)."""
+    from harness.plants.pointmass import kernel as kern
+
+    inner = kern.advance_wind_field
+    spent = [0.0]
+
+    def counted(*a, **k):
+        t0 = time.process_time()
+        try:
+            return inner(*a, **k)
+        finally:
+            spent[0] += time.process_time() - t0
+
+    kern.advance_wind_field = counted
+    try:
+        out = fn(*args, **kw)
+    finally:
+        kern.advance_wind_field = inner
+    return out, spent[0]
 
 
 def levers(points, vehicle, rho, v_star, budget_points: int) -> None:
@@ -207,8 +240,9 @@ def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
         os.sched_setaffinity(0, {core})
     fly(0.25, 1e-3, "compiled", vehicle, rho, v_star)  # cache load
     t0 = time.process_time()
-    fly(a, w, "compiled", vehicle, rho, v_star)
+    _, t_kernel = kernel_timed(fly, a, w, "compiled", vehicle, rho, v_star)
     t_flights = time.process_time() - t0
+    steps = len(a) * len(STRATEGIES) * len(HEADINGS) * UPDATES * STEPS
     with tempfile.TemporaryDirectory() as d:
         stages_file = os.path.join(d, "stages.json")
         # the child imports the harness this process imports (not one found from its working directory)
@@ -227,9 +261,11 @@ def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         with open(stages_file) as f:
             st = json.load(f)
+        report_levers = _report_lever_ratios(Path(d) / "run")
     cpu_s = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     print(f"end to end, harness run --workers 1 on core {core}: CPU {cpu_s:.2f} s (user + sys), wall {wall:.2f} s")
-    print(f"bare flights of the same study here (one compiled batch): CPU {t_flights:.2f} s")
+    print(f"bare flights of the same study here (one compiled batch): CPU {t_flights:.2f} s, of which the kernel "
+          f"{t_kernel:.2f} s ({1e9 * t_kernel / steps:.1f} ns per flight-step)")  # fmt: skip
     print(f"end to end / bare flights: {cpu_s / t_flights:.2f}  (issue 11's 6 s against ~4 s of flights: ~1.5)")
     total = st["total"]
     beyond = (total - st["flights"]) / st["flights"]
@@ -245,6 +281,38 @@ def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
         print(f"  {k:42s} {v:6.2f}  {100 * v / total:5.1f} %")
     print("levers (same-run ratios, new / old):")
     _lever_ratios(vehicle, rho, v_star)
+    for line in report_levers:
+        print(line)
+
+
+def _ab(new, old, reps=5):
+    """min CPU time of ``new`` / of ``old``, the two called in turn (a busy machine's drift falls
+    on both)."""
+    t = {new: [], old: []}
+    for _ in range(reps):
+        for fn in (new, old):
+            t0 = time.process_time()
+            fn()
+            t[fn].append(time.process_time() - t0)
+    return min(t[new]) / min(t[old])
+
+
+def _report_lever_ratios(run_dir: Path) -> list[str]:
+    """The report's levers on the end-to-end run's own directory (lines to print)."""
+    from harness.report.build import build_report
+    from harness.report.run_data import load_run
+    from harness.report.summary import summarize
+
+    run = load_run(run_dir)
+    fl = run.flights
+    summary = summarize(fl, run.sweep_paths)
+    quiet = lambda m: None  # noqa: E731
+    ratio = _ab(lambda: build_report(run_dir, log=quiet, summary=summary), lambda: build_report(run_dir, log=quiet),
+                reps=3)  # fmt: skip
+    pairs = _ab(lambda: run.model_variants,
+                lambda: list(dict.fromkeys(zip(fl["model"], fl["variant"], strict=True))))  # fmt: skip
+    return [f"  report after the run, with the run's summary / summarizing the flights again: {ratio:.2f}",
+            f"  model/variant pairs of {len(fl)} flights, from numpy arrays / from the Arrow columns: {pairs:.2f}"]  # fmt: skip
 
 
 def _lever_ratios(vehicle, rho, v_star) -> None:
@@ -256,16 +324,7 @@ def _lever_ratios(vehicle, rho, v_star) -> None:
     from harness.report.summary import summarize
     from harness.study.rundir import write_parquet
 
-    def ab(new, old, reps=5):
-        """min CPU time of ``new`` / of ``old``, the two called in turn (a busy machine's drift
-        falls on both)."""
-        t = {new: [], old: []}
-        for _ in range(reps):
-            for fn in (new, old):
-                t0 = time.process_time()
-                fn()
-                t[fn].append(time.process_time() - t0)
-        return min(t[new]) / min(t[old])
+    ab = _ab
 
     # one task's guidance log: 13 sweep points x 288 flights x 50 updates
     sel = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS][:13]
@@ -321,6 +380,19 @@ def _lever_ratios(vehicle, rho, v_star) -> None:
                lambda: [WindField.sample(wind, x, y, h, 0.0) for _ in range(50)])  # fmt: skip
     print(f"  wind sample at {n} aircraft, once for velocity and Jacobian / separately: {ratio:.2f}")
 
+    # state() after an advance: the kernel's bank angle against the whole numpy right-hand side
+    plant = PointMassPlant(n, wind, vehicle, rho, DT / STEPS, backend="compiled")
+    plant.reset(InitialConditions.broadcast(n, x_east_m=x, y_north_m=y, altitude_m=0.0, airspeed_mps=v_star,
+                                            heading_rad=rng.uniform(0.0, 2 * np.pi, n)))  # fmt: skip
+    plant.command(v_star + 1.0, rng.uniform(-np.pi, np.pi, n), 0.0)
+    plant.advance(DT)
+
+    def state_by_rhs():  # what state() did before: the whole right-hand side for the bank angle
+        return replace(plant.state(), bank_rad=plant._controls_and_rates(plant._y, plant._t)[3])
+
+    ratio = ab(lambda: [plant.state() for _ in range(50)], lambda: [state_by_rhs() for _ in range(50)])
+    print(f"  state() of {n} flights, the kernel's bank angle / the whole numpy right-hand side: {ratio:.2f}")
+
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -351,7 +423,7 @@ def main() -> None:
     t0 = time.perf_counter()
     a = np.array([p[0] for p in points])
     w = np.array([p[1] for p in points])
-    fast = fly(a, w, "compiled", vehicle, rho, v_star)
+    fast, t_kernel = kernel_timed(fly, a, w, "compiled", vehicle, rho, v_star)
     t_fast = time.perf_counter() - t0
 
     sel = points if args.baseline_points is None else points[:: max(1, len(points) // args.baseline_points)]
@@ -371,6 +443,8 @@ def main() -> None:
     print(
         f"harness (one batch, compiled):     {t_fast:.2f} s  ({flight_steps / t_fast / 1e6:.2f} M flight-steps/s)"
     )
+    print(f"kernel alone (CPU in advance_wind_field): {t_kernel:.2f} s  "
+          f"({1e9 * t_kernel / flight_steps:.1f} ns per flight-step; issue 11's target <= 60)")  # fmt: skip
     label = "all points" if len(sel) == len(points) else f"{len(sel)} points, scaled"
     print(f"baseline (numpy, per sweep point): {t_base:.2f} s  ({label})")
     print(f"speed-up: {t_base / t_fast:.1f}x   max relative difference of mean powers: {diff:.1e}")
