@@ -42,6 +42,12 @@ loop, law or wind sample) is printed in ns per flight-step, in both modes.
 
     python benchmarks/bench_pointmass.py [--baseline-points N] [--levers] [--budget-points N]
     python benchmarks/bench_pointmass.py --end-to-end [--cpu N]
+    python benchmarks/bench_pointmass.py --vector-width
+
+``--vector-width``: the kernel as it compiles itself (512-bit vectors on an AVX-512 CPU,
+:func:`harness.plants.pointmass.kernel.wide_vectors`) against numba's defaults (LLVM's 256-bit
+preference), each in a fresh process flying the whole study (alternated, twice), as a ratio of the
+CPU time inside the kernel, and whether flights and guidance log are the same.
 
 By default the baseline flies every sweep point; ``--baseline-points N`` flies N of them and
 scales (the rate per flight-step is independent of the point).
@@ -394,6 +400,48 @@ def _lever_ratios(vehicle, rho, v_star) -> None:
     print(f"  state() of {n} flights, the kernel's bank angle / the whole numpy right-hand side: {ratio:.2f}")
 
 
+_KERNEL_RUN = r"""
+import hashlib, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import bench_pointmass as b
+from numba.core.registry import cpu_target
+vehicle = b.load_vehicle(); rho = b.isa_density(0.0); v_star = vehicle.endurance_speed_mps(rho)
+pts = [(a, w) for a in b.AMPLITUDES for w in b.WAVENUMBERS]
+a, w = np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
+b.fly(0.25, 1e-3, "compiled", vehicle, rho, v_star)  # compile or load the cache
+res, t = b.kernel_timed(b.fly, a, w, "compiled", vehicle, rho, v_star, frame=True)
+digest = hashlib.sha256(res.to_frame().to_csv().encode() + res.updates.to_csv().encode()).hexdigest()
+wide = "-prefer-256-bit" in cpu_target.target_context.codegen()._tm_features.split(",")
+print(t, digest, wide)
+"""
+
+
+def vector_width(reps: int = 2) -> None:
+    """The kernel with numba's defaults (NUMBA_CPU_FEATURES = the host's features: LLVM's 256-bit
+    preference on AVX-512 CPUs) against the kernel's own choice (:func:`kernel.wide_vectors`),
+    each in a fresh process flying the whole study, alternated; the CPU time inside the kernel
+    and whether flights and guidance log are the same (a digest of their CSV)."""
+    from numba.core.codegen import get_host_cpu_features
+
+    host = get_host_cpu_features()
+    here = str(Path(__file__).resolve().parent)
+    env0 = {k: v for k, v in os.environ.items() if k != "NUMBA_CPU_FEATURES"}
+    runs: dict[str, list[tuple[float, str, str]]] = {"kernel's choice": [], "numba's defaults": []}
+    for _ in range(reps):
+        for label, env in (("kernel's choice", env0), ("numba's defaults", {**env0, "NUMBA_CPU_FEATURES": host})):
+            out = subprocess.run([sys.executable, "-c", _KERNEL_RUN, here], env=env, capture_output=True, text=True,
+                                 check=True).stdout.split()  # fmt: skip
+            runs[label].append((float(out[0]), out[1], out[2]))
+    steps = len(AMPLITUDES) * len(WAVENUMBERS) * len(STRATEGIES) * len(HEADINGS) * UPDATES * STEPS
+    for label, r in runs.items():
+        t = min(x[0] for x in r)
+        print(f"kernel, {label:17s} (512-bit vectors: {r[0][2]}): {t:.2f} s CPU, {1e9 * t / steps:.1f} ns per flight-step")
+    new, old = (min(x[0] for x in runs[k]) for k in runs)
+    same = len({x[1] for r in runs.values() for x in r}) == 1
+    print(f"kernel's choice / numba's defaults: {new / old:.2f}  (flights and guidance log the same: {same})")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
@@ -404,8 +452,14 @@ def main() -> None:
     ap.add_argument("--end-to-end", action="store_true", help="harness run of the study end to end on one core, "
                     "its stages and levers, against the bare flights (ratios)")  # fmt: skip
     ap.add_argument("--cpu", type=int, default=None, help="core of the end-to-end run (default: the last allowed)")
+    ap.add_argument("--vector-width", action="store_true", help="the kernel with its 512-bit vectors against "
+                    "numba's defaults, each in a fresh process (ratio)")  # fmt: skip
     args = ap.parse_args()
     print(load_note())
+    if args.vector_width:
+        vector_width()
+        print(load_note(final=True))
+        return
     vehicle = load_vehicle()
     rho = isa_density(0.0)
     v_star = vehicle.endurance_speed_mps(rho)

@@ -5,6 +5,7 @@ The saturating comparison (rtol 1e-8) is tests/test_pointmass.py::test_compiled_
 
 import dataclasses
 import math
+import os
 
 import numpy as np
 import pytest
@@ -241,3 +242,51 @@ def test_compiled_state_banks_as_the_numpy_laws(vehicle, rho):
     again = p.state().bank_rad
     np.testing.assert_allclose(again, numpy_bank(), rtol=0, atol=1e-15)
     assert np.abs(again - bank).max() > 0.1
+
+
+def _codegen_features(env_features):
+    """The features of numba's code generator in a fresh process that imports the kernel and runs
+    one of its functions, with NUMBA_CPU_FEATURES unset (None) or set to ``env_features``."""
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CPU_FEATURES"}
+    if env_features is not None:
+        env["NUMBA_CPU_FEATURES"] = env_features
+    code = ("import numpy as np; from harness.plants.pointmass import kernel as k; k.sincos_array(np.zeros(3)); "
+            "from numba.core.registry import cpu_target; print(cpu_target.target_context.codegen()._tm_features)")  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    return out.stdout.strip().split(",")
+
+
+def test_kernel_compiles_with_512_bit_vectors_on_an_avx512_cpu():
+    """On an x86-64 CPU with AVX-512F numba generates the kernel without LLVM's 256-bit preference
+    (its other features the host's); a NUMBA_CPU_FEATURES of the user's is kept as given."""
+    import platform
+
+    from numba.core.codegen import get_host_cpu_features
+
+    host = get_host_cpu_features()
+    if platform.machine().lower() not in ("x86_64", "amd64") or "+avx512f" not in host.split(","):
+        pytest.skip("not an AVX-512 CPU: the kernel keeps numba's defaults")
+    assert _codegen_features(None) == [*host.split(","), "-" + kern.PREFER_256]
+    assert _codegen_features(host) == host.split(",")
+
+
+def test_wide_vectors_only_on_avx512_x86_and_never_over_the_users_features(monkeypatch):
+    """wide_vectors(): nothing without AVX-512F, off x86-64 or with NUMBA_CPU_FEATURES set; else
+    the host's features and -prefer-256-bit, into NUMBA_CPU_FEATURES and numba's config."""
+    monkeypatch.delenv("NUMBA_CPU_FEATURES", raising=False)
+    monkeypatch.setattr(kern.numba_config, "CPU_FEATURES", None)
+    monkeypatch.setattr(kern.platform, "machine", lambda: "x86_64")
+    monkeypatch.setattr(kern, "get_host_cpu_features", lambda: "+avx2,+fma,-avx512f")
+    assert kern.wide_vectors() is None and "NUMBA_CPU_FEATURES" not in os.environ
+    monkeypatch.setattr(kern, "get_host_cpu_features", lambda: "+avx2,+avx512f,+fma")
+    monkeypatch.setattr(kern.platform, "machine", lambda: "aarch64")
+    assert kern.wide_vectors() is None and "NUMBA_CPU_FEATURES" not in os.environ
+    monkeypatch.setattr(kern.platform, "machine", lambda: "x86_64")
+    monkeypatch.setenv("NUMBA_CPU_FEATURES", "+avx2")
+    assert kern.wide_vectors() is None and os.environ["NUMBA_CPU_FEATURES"] == "+avx2"
+    monkeypatch.delenv("NUMBA_CPU_FEATURES")
+    assert kern.wide_vectors() == "+avx2,+avx512f,+fma,-prefer-256-bit"
+    assert os.environ["NUMBA_CPU_FEATURES"] == kern.numba_config.CPU_FEATURES == "+avx2,+avx512f,+fma,-prefer-256-bit"

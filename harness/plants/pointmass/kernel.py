@@ -28,11 +28,50 @@ exactly); what differs is sin/cos (≤ 2 ulp each) and hypot (computed as sqrt(a
 from __future__ import annotations
 
 import math
+import os
+import platform
 
 import numpy as np
 from llvmlite import ir
 from numba import njit, types
+from numba.core import config as numba_config
+from numba.core.codegen import get_host_cpu_features
 from numba.extending import intrinsic
+
+#: the LLVM tuning feature of Intel's AVX-512 CPUs that keeps the vectorizer at 256-bit vectors
+PREFER_256 = "prefer-256-bit"
+
+
+def wide_vectors() -> str | None:
+    """Let numba's LLVM vectorize this kernel with 512-bit vectors on an AVX-512 CPU.
+
+    LLVM's tuning for Intel's AVX-512 CPUs (skylake-avx512 and later) keeps the vectorizer at
+    256-bit vectors (the ``prefer-256-bit`` tuning feature, against the clock drop of heavy 512-bit
+    code). This kernel is bound by arithmetic throughput: with 512-bit vectors a step integrates 8
+    flights per instruction instead of 4, in bitwise the same results (a lane computes exactly what
+    the scalar loop computes, see the module docstring), 0.82 of the kernel's time on the
+    reference Xeon (``benchmarks/bench_pointmass.py --vector-width``). Numba fixes the features of
+    its code generator (``NUMBA_CPU_FEATURES``, else the host's) when the process first compiles
+    or loads a function, which this module's functions do lazily: so at import this sets
+    ``NUMBA_CPU_FEATURES`` to the host's features and ``-prefer-256-bit``. It does nothing on a
+    CPU without AVX-512F, off x86-64, or when ``NUMBA_CPU_FEATURES`` is set already (the user's
+    choice; ``NUMBA_CPU_FEATURES`` = the host's features keeps 256-bit vectors). Returns the
+    features it set, or None.
+    """
+    if os.environ.get("NUMBA_CPU_FEATURES") is not None or numba_config.CPU_FEATURES is not None:
+        return None
+    if platform.machine().lower() not in ("x86_64", "amd64"):
+        return None
+    host = get_host_cpu_features()
+    if "+avx512f" not in host.split(","):
+        return None
+    features = f"{host},-{PREFER_256}"
+    os.environ["NUMBA_CPU_FEATURES"] = features  # inherited by worker processes: the same code there
+    numba_config.reload_config()
+    return features
+
+
+wide_vectors()  # before any function below is compiled or loaded from the cache
 
 TWO_PI = 2.0 * math.pi
 BLOCK = 256  # flights per scratch block (row pitch of the structure-of-arrays buffer)
