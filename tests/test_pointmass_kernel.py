@@ -275,18 +275,20 @@ def test_kernel_compiles_with_512_bit_vectors_on_an_avx512_cpu():
 
 def test_wide_vectors_only_on_avx512_x86_and_never_over_the_users_features(monkeypatch):
     """wide_vectors(): nothing without AVX-512F, off x86-64 or with NUMBA_CPU_FEATURES set; else
-    the host's features and -prefer-256-bit, into NUMBA_CPU_FEATURES and numba's config."""
+    the host's features and -prefer-256-bit in numba's config, never in the environment (which
+    jobs on other machines may inherit)."""
     monkeypatch.delenv("NUMBA_CPU_FEATURES", raising=False)
     monkeypatch.setattr(kern.numba_config, "CPU_FEATURES", None)
     monkeypatch.setattr(kern.platform, "machine", lambda: "x86_64")
     monkeypatch.setattr(kern, "get_host_cpu_features", lambda: "+avx2,+fma,-avx512f")
-    assert kern.wide_vectors() is None and "NUMBA_CPU_FEATURES" not in os.environ
+    assert kern.wide_vectors() is None and kern.numba_config.CPU_FEATURES is None
     monkeypatch.setattr(kern, "get_host_cpu_features", lambda: "+avx2,+avx512f,+fma")
     monkeypatch.setattr(kern.platform, "machine", lambda: "aarch64")
-    assert kern.wide_vectors() is None and "NUMBA_CPU_FEATURES" not in os.environ
+    assert kern.wide_vectors() is None and kern.numba_config.CPU_FEATURES is None
     monkeypatch.setattr(kern.platform, "machine", lambda: "x86_64")
     monkeypatch.setenv("NUMBA_CPU_FEATURES", "+avx2")
-    assert kern.wide_vectors() is None and os.environ["NUMBA_CPU_FEATURES"] == "+avx2"
+    assert kern.wide_vectors() is None and kern.numba_config.CPU_FEATURES is None
     monkeypatch.delenv("NUMBA_CPU_FEATURES")
     assert kern.wide_vectors() == "+avx2,+avx512f,+fma,-prefer-256-bit"
-    assert os.environ["NUMBA_CPU_FEATURES"] == kern.numba_config.CPU_FEATURES == "+avx2,+avx512f,+fma,-prefer-256-bit"
+    assert kern.numba_config.CPU_FEATURES == "+avx2,+avx512f,+fma,-prefer-256-bit"
+    assert "NUMBA_CPU_FEATURES" not in os.environ

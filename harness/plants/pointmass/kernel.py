@@ -51,12 +51,14 @@ def wide_vectors() -> str | None:
     flights per instruction instead of 4, in bitwise the same results (a lane computes exactly what
     the scalar loop computes, see the module docstring), 0.82 of the kernel's time on the
     reference Xeon (``benchmarks/bench_pointmass.py --vector-width``). Numba fixes the features of
-    its code generator (``NUMBA_CPU_FEATURES``, else the host's) when the process first compiles
-    or loads a function, which this module's functions do lazily: so at import this sets
-    ``NUMBA_CPU_FEATURES`` to the host's features and ``-prefer-256-bit``. It does nothing on a
-    CPU without AVX-512F, off x86-64, or when ``NUMBA_CPU_FEATURES`` is set already (the user's
-    choice; ``NUMBA_CPU_FEATURES`` = the host's features keeps 256-bit vectors). Returns the
-    features it set, or None.
+    its code generator (its config's ``CPU_FEATURES``, from ``NUMBA_CPU_FEATURES``, else the
+    host's) when the process first compiles or loads a function, which this module's functions do
+    lazily: so at import this sets numba's ``CPU_FEATURES`` to the host's features and
+    ``-prefer-256-bit``, in this process only (not in the environment: a worker process imports
+    this module and asks its own CPU; host features handed to a job on another machine could name
+    instructions that machine lacks). It does nothing on a CPU without AVX-512F, off x86-64, or
+    when ``NUMBA_CPU_FEATURES`` is set (the user's choice; set to the host's features it keeps
+    256-bit vectors). Returns the features it set, or None.
     """
     if os.environ.get("NUMBA_CPU_FEATURES") is not None or numba_config.CPU_FEATURES is not None:
         return None
@@ -66,8 +68,7 @@ def wide_vectors() -> str | None:
     if "+avx512f" not in host.split(","):
         return None
     features = f"{host},-{PREFER_256}"
-    os.environ["NUMBA_CPU_FEATURES"] = features  # inherited by worker processes: the same code there
-    numba_config.reload_config()
+    numba_config.CPU_FEATURES = features  # kept by numba's config reloads while NUMBA_* stay unchanged
     return features
 
 
