@@ -29,10 +29,25 @@ flights on the idle Xeon, is a ratio of about 1.5. Its levers, each as a same-ru
   * run figures: :func:`harness.report.figures.plot_benefit` against the same figures with
     matplotlib's automatic title placement (``set_title`` without a position);
   * wind sample: :meth:`SinusoidalWind.sample` against the generic
-    :meth:`WindField.sample` (velocity and Jacobian evaluated separately), 3744 flights.
+    :meth:`WindField.sample` (velocity and Jacobian evaluated separately), 3744 flights;
+  * state(): :meth:`PointMassPlant.state` after a compiled advance (the bank angle from the
+    kernel's last evaluation of the laws) against the bank angle from the whole numpy right-hand
+    side (what it did before), 3744 flights;
+  * report: :func:`harness.report.build.build_report` on the end-to-end run's directory with the
+    run's summary (what ``harness run`` passes) against summarizing the flights again; the
+    model/variant pairs of the flights from numpy arrays against iterating the Arrow columns.
+
+The kernel alone (the CPU time inside :func:`advance_wind_field` while the bare flights fly, no
+loop, law or wind sample) is printed in ns per flight-step, in both modes.
 
     python benchmarks/bench_pointmass.py [--baseline-points N] [--levers] [--budget-points N]
     python benchmarks/bench_pointmass.py --end-to-end [--cpu N]
+    python benchmarks/bench_pointmass.py --vector-width
+
+``--vector-width``: the kernel as it compiles itself (512-bit vectors on an AVX-512 CPU,
+:func:`harness.plants.pointmass.kernel.wide_vectors`) against numba's defaults (LLVM's 256-bit
+preference), each in a fresh process flying the whole study (alternated, twice), as a ratio of the
+CPU time inside the kernel, and whether flights and guidance log are the same.
 
 By default the baseline flies every sweep point; ``--baseline-points N`` flies N of them and
 scales (the rate per flight-step is independent of the point).
@@ -47,6 +62,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -96,6 +112,29 @@ def timed(fn, *args, **kw):
     t0 = time.perf_counter()
     out = fn(*args, **kw)
     return out, time.perf_counter() - t0
+
+
+def kernel_timed(fn, *args, **kw):
+    """``fn(*args, **kw)`` and the CPU seconds (process time) spent inside the compiled kernel's
+    :func:`advance_wind_field` calls meanwhile (the kernel alone: no loop, law or wind sample)."""
+    from harness.plants.pointmass import kernel as kern
+
+    inner = kern.advance_wind_field
+    spent = [0.0]
+
+    def counted(*a, **k):
+        t0 = time.process_time()
+        try:
+            return inner(*a, **k)
+        finally:
+            spent[0] += time.process_time() - t0
+
+    kern.advance_wind_field = counted
+    try:
+        out = fn(*args, **kw)
+    finally:
+        kern.advance_wind_field = inner
+    return out, spent[0]
 
 
 def levers(points, vehicle, rho, v_star, budget_points: int) -> None:
@@ -207,8 +246,9 @@ def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
         os.sched_setaffinity(0, {core})
     fly(0.25, 1e-3, "compiled", vehicle, rho, v_star)  # cache load
     t0 = time.process_time()
-    fly(a, w, "compiled", vehicle, rho, v_star)
+    _, t_kernel = kernel_timed(fly, a, w, "compiled", vehicle, rho, v_star)
     t_flights = time.process_time() - t0
+    steps = len(a) * len(STRATEGIES) * len(HEADINGS) * UPDATES * STEPS
     with tempfile.TemporaryDirectory() as d:
         stages_file = os.path.join(d, "stages.json")
         # the child imports the harness this process imports (not one found from its working directory)
@@ -227,9 +267,11 @@ def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         with open(stages_file) as f:
             st = json.load(f)
+        report_levers = _report_lever_ratios(Path(d) / "run")
     cpu_s = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     print(f"end to end, harness run --workers 1 on core {core}: CPU {cpu_s:.2f} s (user + sys), wall {wall:.2f} s")
-    print(f"bare flights of the same study here (one compiled batch): CPU {t_flights:.2f} s")
+    print(f"bare flights of the same study here (one compiled batch): CPU {t_flights:.2f} s, of which the kernel "
+          f"{t_kernel:.2f} s ({1e9 * t_kernel / steps:.1f} ns per flight-step)")  # fmt: skip
     print(f"end to end / bare flights: {cpu_s / t_flights:.2f}  (issue 11's 6 s against ~4 s of flights: ~1.5)")
     total = st["total"]
     beyond = (total - st["flights"]) / st["flights"]
@@ -245,6 +287,38 @@ def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
         print(f"  {k:42s} {v:6.2f}  {100 * v / total:5.1f} %")
     print("levers (same-run ratios, new / old):")
     _lever_ratios(vehicle, rho, v_star)
+    for line in report_levers:
+        print(line)
+
+
+def _ab(new, old, reps=5):
+    """min CPU time of ``new`` / of ``old``, the two called in turn (a busy machine's drift falls
+    on both)."""
+    t = {new: [], old: []}
+    for _ in range(reps):
+        for fn in (new, old):
+            t0 = time.process_time()
+            fn()
+            t[fn].append(time.process_time() - t0)
+    return min(t[new]) / min(t[old])
+
+
+def _report_lever_ratios(run_dir: Path) -> list[str]:
+    """The report's levers on the end-to-end run's own directory (lines to print)."""
+    from harness.report.build import build_report
+    from harness.report.run_data import load_run
+    from harness.report.summary import summarize
+
+    run = load_run(run_dir)
+    fl = run.flights
+    summary = summarize(fl, run.sweep_paths)
+    quiet = lambda m: None  # noqa: E731
+    ratio = _ab(lambda: build_report(run_dir, log=quiet, summary=summary), lambda: build_report(run_dir, log=quiet),
+                reps=3)  # fmt: skip
+    pairs = _ab(lambda: run.model_variants,
+                lambda: list(dict.fromkeys(zip(fl["model"], fl["variant"], strict=True))))  # fmt: skip
+    return [f"  report after the run, with the run's summary / summarizing the flights again: {ratio:.2f}",
+            f"  model/variant pairs of {len(fl)} flights, from numpy arrays / from the Arrow columns: {pairs:.2f}"]  # fmt: skip
 
 
 def _lever_ratios(vehicle, rho, v_star) -> None:
@@ -256,16 +330,7 @@ def _lever_ratios(vehicle, rho, v_star) -> None:
     from harness.report.summary import summarize
     from harness.study.rundir import write_parquet
 
-    def ab(new, old, reps=5):
-        """min CPU time of ``new`` / of ``old``, the two called in turn (a busy machine's drift
-        falls on both)."""
-        t = {new: [], old: []}
-        for _ in range(reps):
-            for fn in (new, old):
-                t0 = time.process_time()
-                fn()
-                t[fn].append(time.process_time() - t0)
-        return min(t[new]) / min(t[old])
+    ab = _ab
 
     # one task's guidance log: 13 sweep points x 288 flights x 50 updates
     sel = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS][:13]
@@ -321,6 +386,61 @@ def _lever_ratios(vehicle, rho, v_star) -> None:
                lambda: [WindField.sample(wind, x, y, h, 0.0) for _ in range(50)])  # fmt: skip
     print(f"  wind sample at {n} aircraft, once for velocity and Jacobian / separately: {ratio:.2f}")
 
+    # state() after an advance: the kernel's bank angle against the whole numpy right-hand side
+    plant = PointMassPlant(n, wind, vehicle, rho, DT / STEPS, backend="compiled")
+    plant.reset(InitialConditions.broadcast(n, x_east_m=x, y_north_m=y, altitude_m=0.0, airspeed_mps=v_star,
+                                            heading_rad=rng.uniform(0.0, 2 * np.pi, n)))  # fmt: skip
+    plant.command(v_star + 1.0, rng.uniform(-np.pi, np.pi, n), 0.0)
+    plant.advance(DT)
+
+    def state_by_rhs():  # what state() did before: the whole right-hand side for the bank angle
+        return replace(plant.state(), bank_rad=plant._controls_and_rates(plant._y, plant._t)[3])
+
+    ratio = ab(lambda: [plant.state() for _ in range(50)], lambda: [state_by_rhs() for _ in range(50)])
+    print(f"  state() of {n} flights, the kernel's bank angle / the whole numpy right-hand side: {ratio:.2f}")
+
+
+_KERNEL_RUN = r"""
+import hashlib, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import bench_pointmass as b
+from numba.core.registry import cpu_target
+vehicle = b.load_vehicle(); rho = b.isa_density(0.0); v_star = vehicle.endurance_speed_mps(rho)
+pts = [(a, w) for a in b.AMPLITUDES for w in b.WAVENUMBERS]
+a, w = np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
+b.fly(0.25, 1e-3, "compiled", vehicle, rho, v_star)  # compile or load the cache
+res, t = b.kernel_timed(b.fly, a, w, "compiled", vehicle, rho, v_star, frame=True)
+digest = hashlib.sha256(res.to_frame().to_csv().encode() + res.updates.to_csv().encode()).hexdigest()
+wide = "-prefer-256-bit" in cpu_target.target_context.codegen()._tm_features.split(",")
+print(t, digest, wide)
+"""
+
+
+def vector_width(reps: int = 2) -> None:
+    """The kernel with numba's defaults (NUMBA_CPU_FEATURES = the host's features: LLVM's 256-bit
+    preference on AVX-512 CPUs) against the kernel's own choice (:func:`kernel.wide_vectors`),
+    each in a fresh process flying the whole study, alternated; the CPU time inside the kernel
+    and whether flights and guidance log are the same (a digest of their CSV)."""
+    from numba.core.codegen import get_host_cpu_features
+
+    host = get_host_cpu_features()
+    here = str(Path(__file__).resolve().parent)
+    env0 = {k: v for k, v in os.environ.items() if k != "NUMBA_CPU_FEATURES"}
+    runs: dict[str, list[tuple[float, str, str]]] = {"kernel's choice": [], "numba's defaults": []}
+    for _ in range(reps):
+        for label, env in (("kernel's choice", env0), ("numba's defaults", {**env0, "NUMBA_CPU_FEATURES": host})):
+            out = subprocess.run([sys.executable, "-c", _KERNEL_RUN, here], env=env, capture_output=True, text=True,
+                                 check=True).stdout.split()  # fmt: skip
+            runs[label].append((float(out[0]), out[1], out[2]))
+    steps = len(AMPLITUDES) * len(WAVENUMBERS) * len(STRATEGIES) * len(HEADINGS) * UPDATES * STEPS
+    for label, r in runs.items():
+        t = min(x[0] for x in r)
+        print(f"kernel, {label:17s} (512-bit vectors: {r[0][2]}): {t:.2f} s CPU, {1e9 * t / steps:.1f} ns per flight-step")
+    new, old = (min(x[0] for x in runs[k]) for k in runs)
+    same = len({x[1] for r in runs.values() for x in r}) == 1
+    print(f"kernel's choice / numba's defaults: {new / old:.2f}  (flights and guidance log the same: {same})")
+
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -332,8 +452,14 @@ def main() -> None:
     ap.add_argument("--end-to-end", action="store_true", help="harness run of the study end to end on one core, "
                     "its stages and levers, against the bare flights (ratios)")  # fmt: skip
     ap.add_argument("--cpu", type=int, default=None, help="core of the end-to-end run (default: the last allowed)")
+    ap.add_argument("--vector-width", action="store_true", help="the kernel with its 512-bit vectors against "
+                    "numba's defaults, each in a fresh process (ratio)")  # fmt: skip
     args = ap.parse_args()
     print(load_note())
+    if args.vector_width:
+        vector_width()
+        print(load_note(final=True))
+        return
     vehicle = load_vehicle()
     rho = isa_density(0.0)
     v_star = vehicle.endurance_speed_mps(rho)
@@ -351,7 +477,7 @@ def main() -> None:
     t0 = time.perf_counter()
     a = np.array([p[0] for p in points])
     w = np.array([p[1] for p in points])
-    fast = fly(a, w, "compiled", vehicle, rho, v_star)
+    fast, t_kernel = kernel_timed(fly, a, w, "compiled", vehicle, rho, v_star)
     t_fast = time.perf_counter() - t0
 
     sel = points if args.baseline_points is None else points[:: max(1, len(points) // args.baseline_points)]
@@ -371,6 +497,8 @@ def main() -> None:
     print(
         f"harness (one batch, compiled):     {t_fast:.2f} s  ({flight_steps / t_fast / 1e6:.2f} M flight-steps/s)"
     )
+    print(f"kernel alone (CPU in advance_wind_field): {t_kernel:.2f} s  "
+          f"({1e9 * t_kernel / flight_steps:.1f} ns per flight-step; issue 11's target <= 60)")  # fmt: skip
     label = "all points" if len(sel) == len(points) else f"{len(sel)} points, scaled"
     print(f"baseline (numpy, per sweep point): {t_base:.2f} s  ({label})")
     print(f"speed-up: {t_base / t_fast:.1f}x   max relative difference of mean powers: {diff:.1e}")

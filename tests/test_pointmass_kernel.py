@@ -5,6 +5,7 @@ The saturating comparison (rtol 1e-8) is tests/test_pointmass.py::test_compiled_
 
 import dataclasses
 import math
+import os
 
 import numpy as np
 import pytest
@@ -213,3 +214,81 @@ def test_compiled_budget_rows_do_not_feed_back_into_the_state(vehicle, rho):
     assert pb.energy_budget_j() is None and pa.energy_budget_j() is not None
     np.testing.assert_array_equal(a.mean_power_w, b.mean_power_w)
     np.testing.assert_array_equal(pa._y[:7], pb._y)
+
+
+def test_compiled_state_banks_as_the_numpy_laws(vehicle, rho):
+    """state() of the compiled plant takes the bank angle from the kernel's last evaluation of the
+    laws: at the final state and the commands flown, within the sin/cos ulp of the numpy laws
+    (:meth:`PointMassPlant._lift`), in turns of both signs, level and climbing flights; new
+    commands at the same state bank as the numpy laws with them."""
+    n = 96
+    rng = np.random.default_rng(11)
+    wind = SinusoidalWind(9.5, 90.0, 0.5, 0.5, rng.uniform(3e-4, 6e-2, n))
+    p = PointMassPlant(n, wind, vehicle, rho, 0.2, backend="compiled")
+    v_star = vehicle.endurance_speed_mps(rho)
+    p.reset(InitialConditions.broadcast(n, x_east_m=rng.uniform(-2e3, 2e3, n), y_north_m=0.0, altitude_m=0.0,
+                                        airspeed_mps=v_star, heading_rad=rng.uniform(0.0, 2 * math.pi, n)))  # fmt: skip
+    p.command(rng.uniform(20.0, 40.0, n), rng.uniform(-3.0, 3.0, n), 0.0)
+    p.advance(4.0)
+
+    def numpy_bank():
+        lift = p._lift(p._y, p._t)
+        return np.arctan2(lift.n_h, lift.n_v)
+
+    bank = p.state().bank_rad
+    assert (bank > 0.1).any() and (bank < -0.1).any() and (p._y[2] != 0.0).any()
+    np.testing.assert_allclose(bank, numpy_bank(), rtol=0, atol=1e-15)
+    p.command(rng.uniform(20.0, 40.0, n), rng.uniform(-3.0, 3.0, n), 0.0)  # same state, new commands
+    again = p.state().bank_rad
+    np.testing.assert_allclose(again, numpy_bank(), rtol=0, atol=1e-15)
+    assert np.abs(again - bank).max() > 0.1
+
+
+def _codegen_features(env_features):
+    """The features of numba's code generator in a fresh process that imports the kernel and runs
+    one of its functions, with NUMBA_CPU_FEATURES unset (None) or set to ``env_features``."""
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CPU_FEATURES"}
+    if env_features is not None:
+        env["NUMBA_CPU_FEATURES"] = env_features
+    code = ("import numpy as np; from harness.plants.pointmass import kernel as k; k.sincos_array(np.zeros(3)); "
+            "from numba.core.registry import cpu_target; print(cpu_target.target_context.codegen()._tm_features)")  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    return out.stdout.strip().split(",")
+
+
+def test_kernel_compiles_with_512_bit_vectors_on_an_avx512_cpu():
+    """On an x86-64 CPU with AVX-512F numba generates the kernel without LLVM's 256-bit preference
+    (its other features the host's); a NUMBA_CPU_FEATURES of the user's is kept as given."""
+    import platform
+
+    from numba.core.codegen import get_host_cpu_features
+
+    host = get_host_cpu_features()
+    if platform.machine().lower() not in ("x86_64", "amd64") or "+avx512f" not in host.split(","):
+        pytest.skip("not an AVX-512 CPU: the kernel keeps numba's defaults")
+    assert _codegen_features(None) == [*host.split(","), "-" + kern.PREFER_256]
+    assert _codegen_features(host) == host.split(",")
+
+
+def test_wide_vectors_only_on_avx512_x86_and_never_over_the_users_features(monkeypatch):
+    """wide_vectors(): nothing without AVX-512F, off x86-64 or with NUMBA_CPU_FEATURES set; else
+    the host's features and -prefer-256-bit in numba's config, never in the environment (which
+    jobs on other machines may inherit)."""
+    monkeypatch.delenv("NUMBA_CPU_FEATURES", raising=False)
+    monkeypatch.setattr(kern.numba_config, "CPU_FEATURES", None)
+    monkeypatch.setattr(kern.platform, "machine", lambda: "x86_64")
+    monkeypatch.setattr(kern, "get_host_cpu_features", lambda: "+avx2,+fma,-avx512f")
+    assert kern.wide_vectors() is None and kern.numba_config.CPU_FEATURES is None
+    monkeypatch.setattr(kern, "get_host_cpu_features", lambda: "+avx2,+avx512f,+fma")
+    monkeypatch.setattr(kern.platform, "machine", lambda: "aarch64")
+    assert kern.wide_vectors() is None and kern.numba_config.CPU_FEATURES is None
+    monkeypatch.setattr(kern.platform, "machine", lambda: "x86_64")
+    monkeypatch.setenv("NUMBA_CPU_FEATURES", "+avx2")
+    assert kern.wide_vectors() is None and kern.numba_config.CPU_FEATURES is None
+    monkeypatch.delenv("NUMBA_CPU_FEATURES")
+    assert kern.wide_vectors() == "+avx2,+avx512f,+fma,-prefer-256-bit"
+    assert kern.numba_config.CPU_FEATURES == "+avx2,+avx512f,+fma,-prefer-256-bit"
+    assert "NUMBA_CPU_FEATURES" not in os.environ
