@@ -1,3 +1,4 @@
+import os
 import shutil
 from pathlib import Path
 
@@ -57,3 +58,22 @@ def aircraft_sandbox(tmp_path: Path, jsbsim_aircraft_dir: Path) -> AircraftSandb
     root = tmp_path / jsbsim_aircraft_dir.name
     shutil.copytree(jsbsim_aircraft_dir, root, ignore=shutil.ignore_patterns("__pycache__"))
     return AircraftSandbox(root)
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _empty_process_caches_under_mutmut():
+    """Under mutmut, every test module starts with the JSBSim plant's process caches empty.
+
+    mutmut forks each mutant's test run from a process that has already run every test once
+    (its stats pass), so the trims (``TRIMS``) and the aircraft verified in a child process
+    (``_VERIFIED``) would already hold every result, and a mutant in the code that fills them
+    would never run. Emptied once per module, the mutated code fills them again in the child
+    (a child process per aircraft, a trim per start: per test would double the run). Outside
+    mutmut the caches behave as in a study (their equality with fresh results is tested:
+    ``test_cached_trim_is_bitwise_a_fresh_one_and_ignores_the_wind``)."""
+    if os.environ.get("MUTANT_UNDER_TEST", "stats") != "stats":
+        from harness.plants.jsbsim import plant
+
+        plant.TRIMS.clear()
+        plant._VERIFIED.clear()
+    yield

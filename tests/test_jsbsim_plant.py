@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from harness.environment.wind import ConstantWind, SinusoidalWind
+from harness.environment.wind import ConstantWind, SinusoidalWind, WindField
 from harness.plants.contract import InitialConditions
 from harness.plants.jsbsim.plant import (
     FT,
@@ -355,3 +355,133 @@ def test_a_flight_does_not_depend_on_the_flights_flown_before_it_in_the_process(
     after = _flight_b_bits(variant)
     for k in alone:
         assert after[k] == alone[k], k
+
+
+# --------------------------------------------------------------------------- the plant's parts
+
+
+def test_body_from_ned_is_the_transpose_of_the_zyx_attitude():
+    """The start-in-wind rotation: NED → body is Rᵀ with R = R_z(ψ) R_y(θ) R_x(φ) (body → NED),
+    checked against scipy's rotations at banked, pitched attitudes (a wrong sign or factor in any
+    element moves some component)."""
+    from scipy.spatial.transform import Rotation
+
+    from harness.plants.jsbsim.plant import _body_from_ned
+
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        phi, theta, psi = rng.uniform(-1.2, 1.2), rng.uniform(-0.8, 0.8), rng.uniform(-math.pi, math.pi)
+        v_ned = rng.normal(0.0, 10.0, 3)
+        want = Rotation.from_euler("ZYX", [psi, theta, phi]).inv().apply(v_ned)
+        np.testing.assert_allclose(_body_from_ned(phi, theta, psi, tuple(v_ned)), want, rtol=0, atol=1e-12)
+
+
+def test_trim_cache_counts_copies_and_forgets_the_oldest():
+    from harness.plants.jsbsim.plant import TrimCache
+
+    made = []
+
+    def trim(k):
+        return lambda: made.append(k) or {"throttle": float(k)}
+
+    c = TrimCache(max_entries=2)
+    a = c.get(("a",), trim(1))
+    a["throttle"] = -1.0  # the caller's copy
+    assert c.get(("a",), trim(99)) == {"throttle": 1.0} and (c.hits, c.misses) == (1, 1)
+    c.get(("b",), trim(2))
+    c.get(("c",), trim(3))  # full: ("a",) goes
+    assert c.get(("b",), trim(98)) == {"throttle": 2.0}
+    assert c.get(("a",), trim(4)) == {"throttle": 4.0}
+    assert made == [1, 2, 3, 4] and (c.hits, c.misses) == (2, 4)
+    c.clear()
+    assert (c.hits, c.misses) == (0, 0) and c.get(("b",), trim(5)) == {"throttle": 5.0}
+
+
+def test_advance_refuses_a_duration_that_is_not_whole_steps():
+    p = JSBSimPlant(1, ConstantWind(0.0))
+    p.reset(ic())
+    with pytest.raises(ValueError, match=r"duration 0\.013 s is not a multiple of the step 0\.00833"):
+        p.advance(0.013)
+
+
+def test_console_output_goes_to_the_log_path(tmp_path):
+    log = tmp_path / "jsbsim.log"
+    p = JSBSimPlant(1, ConstantWind(0.0), log_path=log)
+    assert p.log_path == log
+    p.reset(ic())
+    assert log.is_file()
+
+
+class _RampWind(WindField):
+    """An east wind growing 0.1 m/s every second from 0 at t = 0 (outside the sinusoidal family)."""
+
+    def velocity(self, x_m, y_m, h_m, t_s):
+        t = np.asarray(t_s, float)
+        return np.stack(np.broadcast_arrays(0.1 * t, 0.0 * t, 0.0 * t), axis=-1)
+
+    def jacobian(self, x_m, y_m, h_m, t_s):
+        return np.zeros(np.shape(np.asarray(t_s, float)) + (3, 3))
+
+    def time_derivative(self, x_m, y_m, h_m, t_s):
+        t = np.asarray(t_s, float)
+        return np.stack(np.broadcast_arrays(0.1 + 0.0 * t, 0.0 * t, 0.0 * t), axis=-1)
+
+
+def test_an_unsteady_field_is_sampled_at_the_flights_own_time():
+    """The propeller's start spins the propeller up on JSBSim's clock, so the flight starts at a
+    sim time t0 > 0; the Python coupling samples the field at t − t0, the flight's own time."""
+    p = JSBSimPlant(1, _RampWind(), variant="propeller")
+    p.reset(ic())
+    assert p.fdm(0)["simulation/sim-time-sec"] > 1.0  # the pre-spin's second at least
+    p.advance(5.0)
+    r = p.record()
+    # the wind JSBSim holds was written before the last step: the field 1 step earlier
+    assert r["t_s"][0] == pytest.approx(5.0)
+    assert r["wind_east_mps"][0] == pytest.approx(0.1 * (5.0 - p.step_s), abs=1e-9)
+
+
+def test_verified_aircraft_are_loaded_once_per_file_set(monkeypatch):
+    """verify_aircraft loads an aircraft in a child process once; a second plant of the same
+    files spawns none, a changed file set loads again; a missing model file is named."""
+    import subprocess
+
+    from harness.plants.jsbsim import plant as mod
+
+    monkeypatch.setattr(mod, "_VERIFIED", set())
+    calls = []
+    real = subprocess.run
+    monkeypatch.setattr(mod.subprocess, "run", lambda *a, **k: calls.append(a) or real(*a, **k))
+    JSBSimPlant(1, ConstantWind(0.0))
+    JSBSimPlant(1, ConstantWind(0.0))
+    assert len(calls) == 1 and len(mod._VERIFIED) == 1
+    JSBSimPlant(1, ConstantWind(0.0), variant="propeller")
+    assert len(calls) == 2
+    with pytest.raises(AircraftLoadError, match=r"aircraft file not found: .*scaneagle-glider\.xml$"):
+        mod.verify_aircraft(mod.DEFAULT_AIRCRAFT_DIR.resolve(), ["scaneagle-glider"], "engine")
+
+
+def test_aircraft_files_name_what_they_found(aircraft_sandbox):
+    from harness.plants.jsbsim.plant import aircraft_files
+
+    d = aircraft_sandbox.root
+    with pytest.raises(AircraftInterfaceError, match=r"no <name>-glider\.xml file for variant 'glider'"):
+        aircraft_files(d, "glider")
+    (d / "other-ideal.xml").write_text((d / "scaneagle-ideal.xml").read_text())
+    with pytest.raises(AircraftInterfaceError, match=r": 2 \(other-ideal, scaneagle-ideal\) <name>-ideal\.xml"):
+        aircraft_files(d, "ideal")
+
+
+def test_wing_span_agreement_allows_round_off_only(aircraft_sandbox):
+    """metrics.xml's span must equal vehicle.yaml's to 1e-6 relative: a unit conversion's
+    round-off (1e-8) passes, a 1e-4 difference is refused, a missing <wingspan> is one line."""
+    import dataclasses
+
+    veh = load_vehicle()
+    JSBSimPlant(1, ConstantWind(0.0), dataclasses.replace(veh, wing_span_m=veh.wing_span_m * (1 + 1e-8)))
+    with pytest.raises(VehicleMismatchError, match="wing span"):
+        JSBSimPlant(1, ConstantWind(0.0), dataclasses.replace(veh, wing_span_m=veh.wing_span_m * (1 + 1e-4)))
+    text = (aircraft_sandbox.root / "Systems" / "metrics.xml").read_text()
+    start, end = text.index("<wingspan"), text.index("</wingspan>") + len("</wingspan>")
+    aircraft_sandbox.edit("Systems/metrics.xml", text[start:end], "")
+    with pytest.raises(VehicleMismatchError, match="need a value"):
+        JSBSimPlant(1, ConstantWind(0.0), aircraft_dir=aircraft_sandbox.root)
