@@ -485,3 +485,51 @@ def test_wing_span_agreement_allows_round_off_only(aircraft_sandbox):
     aircraft_sandbox.edit("Systems/metrics.xml", text[start:end], "")
     with pytest.raises(VehicleMismatchError, match="need a value"):
         JSBSimPlant(1, ConstantWind(0.0), aircraft_dir=aircraft_sandbox.root)
+
+
+def test_propeller_starts_at_its_trim_rpm(monkeypatch):
+    """The pre-spin ends with the propeller within 0.1 % of the still-air trim's RPM."""
+    from harness.plants.jsbsim import plant as mod
+
+    monkeypatch.setattr(mod, "TRIMS", mod.TrimCache())
+    p = JSBSimPlant(1, ConstantWind(0.0), variant="propeller")
+    p.reset(ic())
+    (trim,) = mod.TRIMS._trims.values()
+    rpm0 = p.fdm(0)["propulsion/engine[0]/propeller-rpm"]
+    assert abs(rpm0 / trim["rpm"] - 1.0) < 1e-3, (rpm0, trim["rpm"])
+
+
+def test_propeller_efficiency_is_nan_without_shaft_power():
+    """η = P_thrust / P_shaft is undefined with the motor off (throttle 0): NaN, not an error."""
+    p = JSBSimPlant(1, ConstantWind(0.0), variant="propeller")
+    p.reset(ic())
+    fdm = p.fdm(0)
+    fdm["ap/engaged"] = 0.0
+    fdm["fcs/throttle-cmd-norm[0]"] = 0.0
+    p.advance(2 * p.step_s)
+    r = p.record()
+    assert r["shaft_power_w"][0] == 0.0 and math.isnan(r["prop_efficiency"][0])
+
+
+def test_check_aircraft_interface_checks_every_variant(aircraft_sandbox):
+    from harness.plants.jsbsim.plant import VARIANTS, check_aircraft_interface
+
+    check_aircraft_interface(aircraft_sandbox.root, VARIANTS)
+    (aircraft_sandbox.root / "scaneagle-propeller.xml").unlink()
+    check_aircraft_interface(aircraft_sandbox.root, ["ideal"])
+    with pytest.raises(AircraftInterfaceError, match="variant 'propeller'"):
+        check_aircraft_interface(aircraft_sandbox.root, VARIANTS)
+
+
+def test_xml_wind_coupling_needs_a_sinusoidal_field():
+    with pytest.raises(ValueError, match=r"supports the sinusoidal family \(WindField\.sinusoid\(\)\) only"):
+        JSBSimPlant(1, _RampWind(), wind_coupling="xml")
+
+
+def test_motor_power_in_horsepower_is_converted(aircraft_sandbox):
+    """The propeller's motor power may be given in HP: 1400 W = 1.87743 HP passes the p_max_w check."""
+    aircraft_sandbox.edit(
+        "Engines/electric_1400W.xml", '<power unit="WATTS"> 1400.0 </power>',
+        f'<power unit="HP"> {1400.0 / 745.6998715822702!r} </power>',
+    )  # fmt: skip
+    JSBSimPlant(1, ConstantWind(0.0), variant="propeller", aircraft_dir=aircraft_sandbox.root)

@@ -407,12 +407,11 @@ class TrimCache:
         self.hits = self.misses = 0
 
 
-#: The process's trim cache (every JSBSimPlant shares it; ``TRIMS.clear()`` empties it).
+#: The process's trim cache (every JSBSimPlant shares it; ``TRIMS.clear()`` empties it). Both
+#: variants start from it. (The propeller joined once its energy integrators were held at 0 J
+#: through the pre-spin: before, a cached trim moved its shaft energy at t = 0, since what they
+#: integrated during the pre-spin's run_ic calls depended on process history.)
 TRIMS = TrimCache()
-#: Variants whose start uses the cache: both. (The propeller joined once its energy integrators
-#: were held at 0 J through the pre-spin: before, a cached trim moved its shaft energy at t = 0,
-#: since what they integrated during the pre-spin's run_ic calls depended on process history.)
-TRIM_CACHED_VARIANTS: frozenset[str] = frozenset(VARIANTS)
 
 
 # --------------------------------------------------------------------------- the plant
@@ -678,11 +677,8 @@ class JSBSimPlant(Plant):
 
     def _start(self, x: float, y: float, h: float, v: float, psi: float) -> _Flight:
         name = self._names[-1]  # the trim twin where the variant has one
-        if self.variant in TRIM_CACHED_VARIANTS:
-            key = (self._trim_identity, name, x, y, h, v, psi)
-            trim = TRIMS.get(key, lambda: self._trim_still_air(name, x, y, h, v, psi))
-        else:
-            trim = self._trim_still_air(name, x, y, h, v, psi)
+        key = (self._trim_identity, name, x, y, h, v, psi)
+        trim = TRIMS.get(key, lambda: self._trim_still_air(name, x, y, h, v, psi))
         fdm = self._new_fdm(self._names[0])
         for k in TRIM_CONTROLS:
             fdm[k] = trim[k]
