@@ -533,3 +533,78 @@ def test_motor_power_in_horsepower_is_converted(aircraft_sandbox):
         f'<power unit="HP"> {1400.0 / 745.6998715822702!r} </power>',
     )  # fmt: skip
     JSBSimPlant(1, ConstantWind(0.0), variant="propeller", aircraft_dir=aircraft_sandbox.root)
+
+
+def test_level_lift_balances_the_rotating_earths_effective_gravity():
+    """Trimmed level flight toward north (no vertical Coriolis, thrust along the airspeed): the
+    lift per mass is g_eff = g − Ω²r cos²φ to 5e-5 (measured 5e-6), not JSBSim's gravity, which
+    is 2.2e-3 more at 37° N."""
+    p = JSBSimPlant(1, ConstantWind(0.0))
+    p.reset(ic(psi=0.0))
+    fdm = p.fdm(0)
+    lift_per_mass = abs(fdm["forces/fwz-aero-lbs"]) * 4.4482216152605 / p.vehicle.mass_kg
+    g_eff = effective_gravity_mps2(fdm)
+    assert abs(lift_per_mass / g_eff - 1.0) < 5e-5
+    assert lift_per_mass / (fdm["accelerations/gravity-ft_sec2"] * FT) < 1.0 - 1e-3
+
+
+def test_trim_cache_tells_vehicles_apart(monkeypatch):
+    """A trim is keyed by the vehicle: a 10 % heavier aircraft gets its own (more throttle)."""
+    import dataclasses
+
+    from harness.plants.jsbsim import plant as mod
+
+    monkeypatch.setattr(mod, "TRIMS", mod.TrimCache())
+    veh = load_vehicle()
+    throttle = []
+    for v in (veh, dataclasses.replace(veh, mass_kg=1.1 * veh.mass_kg)):
+        p = JSBSimPlant(1, ConstantWind(0.0), v)
+        p.reset(ic())
+        throttle.append(p.fdm(0)["fcs/throttle-cmd-norm[0]"])
+    assert mod.TRIMS.misses == 2 and throttle[1] > throttle[0]
+
+
+def test_wing_area_in_square_feet_and_to_round_off(aircraft_sandbox):
+    import dataclasses
+
+    veh = load_vehicle()
+    JSBSimPlant(1, ConstantWind(0.0), dataclasses.replace(veh, wing_area_m2=veh.wing_area_m2 * (1 + 1e-8)))
+    aircraft_sandbox.edit(
+        "Systems/metrics.xml", '<wingarea unit="M2"> 0.55 </wingarea>',
+        f'<wingarea unit="FT2"> {0.55 / FT**2!r} </wingarea>',
+    )  # fmt: skip
+    JSBSimPlant(1, ConstantWind(0.0), veh, aircraft_dir=aircraft_sandbox.root)
+
+
+def test_motor_power_mismatch_names_both_values():
+    import dataclasses
+
+    veh = dataclasses.replace(load_vehicle(), p_max_w=1500.0)
+    with pytest.raises(VehicleMismatchError, match=r"electric_1400W\.xml power 1400\.0 W != vehicle\.yaml p_max_w 1500"):
+        JSBSimPlant(1, ConstantWind(0.0), veh, variant="propeller")
+
+
+def test_heading_commands_and_start_wind_directions_wrap_to_0_360():
+    """A heading command of −0.5 rad is 331.35° for the autopilot; a wind toward 250° (atan2
+    gives −110°) starts the flight exactly at its airspeed and without sideslip."""
+    p = JSBSimPlant(1, ConstantWind(5.0, 250.0))
+    p.reset(ic(psi=0.3))
+    s = p.state()
+    assert abs(s.airspeed_mps[0] - V_STAR) < 1e-6 and abs(p.fdm(0)["aero/beta-rad"]) < 1e-6
+    p.command(np.array([V_STAR]), np.array([-0.5]), np.array([H0]))
+    assert p.fdm(0)["ap/heading-cmd-deg"] == pytest.approx(math.degrees(-0.5) % 360.0, abs=1e-12)
+    assert p.record()["heading_cmd_deg"][0] == pytest.approx(331.35211, abs=1e-5)
+
+
+def test_auto_wind_coupling_is_xml_for_the_sinusoidal_family_only():
+    assert JSBSimPlant(1, SinusoidalWind()).wind_coupling == "xml"
+    assert JSBSimPlant(1, _RampWind()).wind_coupling == "python"
+
+
+def test_a_failure_found_by_health_is_latched_with_its_time():
+    p = JSBSimPlant(1, ConstantWind(0.0))
+    p.reset(ic())
+    fdm = p.fdm(0)
+    fdm["position/terrain-elevation-asl-ft"] = fdm["position/h-sl-ft"] - 20.0  # 6 m above the ground
+    ok, why = p.health()
+    assert not ok[0] and why[0].startswith("t=0.00 s: ground contact (height above terrain 6.1 m)")
