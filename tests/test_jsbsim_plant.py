@@ -564,7 +564,7 @@ def test_trim_cache_tells_vehicles_apart(monkeypatch):
     assert mod.TRIMS.misses == 2 and throttle[1] > throttle[0]
 
 
-def test_wing_area_in_square_feet_and_to_round_off(aircraft_sandbox):
+def test_wing_area_and_span_in_feet_and_to_round_off(aircraft_sandbox):
     import dataclasses
 
     veh = load_vehicle()
@@ -573,6 +573,9 @@ def test_wing_area_in_square_feet_and_to_round_off(aircraft_sandbox):
         "Systems/metrics.xml", '<wingarea unit="M2"> 0.55 </wingarea>',
         f'<wingarea unit="FT2"> {0.55 / FT**2!r} </wingarea>',
     )  # fmt: skip
+    text = (aircraft_sandbox.root / "Systems" / "metrics.xml").read_text()
+    start, end = text.index("<wingspan"), text.index("</wingspan>") + len("</wingspan>")
+    aircraft_sandbox.edit("Systems/metrics.xml", text[start:end], f'<wingspan unit="FT"> {veh.wing_span_m / FT!r} </wingspan>')
     JSBSimPlant(1, ConstantWind(0.0), veh, aircraft_dir=aircraft_sandbox.root)
 
 
@@ -608,3 +611,24 @@ def test_a_failure_found_by_health_is_latched_with_its_time():
     fdm["position/terrain-elevation-asl-ft"] = fdm["position/h-sl-ft"] - 20.0  # 6 m above the ground
     ok, why = p.health()
     assert not ok[0] and why[0].startswith("t=0.00 s: ground contact (height above terrain 6.1 m)")
+
+
+def test_advance_of_zero_is_a_no_op():
+    p = JSBSimPlant(1, ConstantWind(0.0))
+    p.reset(ic())
+    t0 = p.fdm(0)["simulation/sim-time-sec"]
+    p.advance(0.0)
+    assert p.fdm(0)["simulation/sim-time-sec"] == t0 and p.state().t_s[0] == 0.0
+
+
+def test_propeller_energies_are_the_trapezoid_from_t0():
+    """The propeller's energy integrators open at t = 0: after one step the shaft and thrust
+    energies are the trapezoid ½ dt (P(0) + P(dt)), the t = 0 half included (to 1e-9)."""
+    p = JSBSimPlant(1, ConstantWind(0.0), variant="propeller")
+    p.reset(ic())
+    r0 = p.record()
+    p.advance(p.step_s)
+    r1 = p.record()
+    for e, k in ((p.shaft_energy_j(), "shaft_power_w"), (p.thrust_energy_j(), "thrust_power_w")):
+        want = 0.5 * p.step_s * (r0[k][0] + r1[k][0])
+        assert e[0] == pytest.approx(want, rel=1e-9), k
