@@ -632,3 +632,59 @@ def test_propeller_energies_are_the_trapezoid_from_t0():
     for e, k in ((p.shaft_energy_j(), "shaft_power_w"), (p.thrust_energy_j(), "thrust_power_w")):
         want = 0.5 * p.step_s * (r0[k][0] + r1[k][0])
         assert e[0] == pytest.approx(want, rel=1e-9), k
+
+
+def _verify_fresh(monkeypatch, child_code=None, timeout=None):
+    from harness.plants.jsbsim import plant as mod
+
+    monkeypatch.setattr(mod, "_VERIFIED", set())
+    if child_code is not None:
+        monkeypatch.setattr(mod, "_CHILD_CODE", child_code)
+    if timeout is not None:
+        monkeypatch.setattr(mod, "LOAD_CHECK_TIMEOUT_S", timeout)
+    return mod
+
+
+def test_verify_names_a_child_over_its_timeout(monkeypatch):
+    from harness.errors import TransientError
+
+    _verify_fresh(monkeypatch, child_code="import time; time.sleep(5)", timeout=0.2)
+    with pytest.raises(TransientError, match=r"^loading scaneagle-ideal\S* from \S+ in a child process took over 0 s"):
+        JSBSimPlant(1, ConstantWind(0.0))
+
+
+@pytest.mark.parametrize(
+    ("child", "message"),
+    [
+        ("print('JSBSIMERR scaneagle-ideal: no such table'); sys.exit(3)", r": scaneagle-ideal: no such table$"),
+        ("print('loading'); print('Error: no property named foo'); print('Unknown token x');"
+         " print('Could not find bar'); print('FAILED to load'); print('aborting'); sys.exit(134)",
+         r"\(exit 134\): Could not find bar \| FAILED to load$"),
+        ("print('No property named foo'); print('file not found'); print('bye'); sys.exit(134)",
+         r"\(exit 134\): No property named foo \| file not found$"),
+        ("print('first'); print('second'); print('third'); sys.exit(134)", r"\(exit 134\): second \| third$"),
+        ("sys.exit(134)", r"\(exit 134\): no output$"),
+    ],
+)  # fmt: skip
+def test_verify_turns_a_jsbsim_failure_into_one_line(monkeypatch, child, message):
+    """A load failure in the child is one line: its JSBSIMERR message, else the last two of its
+    lines that name an error ("error", "could not", "fail", "unknown", "no property", "not
+    found", any case), else its last two lines, else "no output"."""
+    _verify_fresh(monkeypatch, child_code="import sys\n" + child)
+    prefix = r"^cannot load aircraft in \S+" if "JSBSIMERR" in child else r"^cannot load aircraft in \S+: scaneagle-ideal\S* "
+    with pytest.raises(AircraftLoadError, match=prefix + message) as e:
+        JSBSimPlant(1, ConstantWind(0.0))
+    assert "\n" not in str(e.value)
+
+
+def test_read_only_property_and_exact_messages(aircraft_sandbox):
+    p = JSBSimPlant(1, ConstantWind(0.0), properties={"atmosphere/rho-slugs_ft3": 1.0})
+    with pytest.raises(ValueError, match=r"^JSBSim property 'atmosphere/rho-slugs_ft3' is read-only$"):
+        p.reset(ic())
+    with pytest.raises(ValueError, match=r"valid variants: ideal, propeller$"):
+        JSBSimPlant(1, ConstantWind(0.0), variant="glider")
+    text = (aircraft_sandbox.root / "Systems" / "metrics.xml").read_text()
+    start, end = text.index("<wingarea"), text.index("</wingarea>") + len("</wingarea>")
+    aircraft_sandbox.edit("Systems/metrics.xml", text[start:end], "")
+    with pytest.raises(VehicleMismatchError, match=r"^metrics\.xml: <wingarea> and <wingspan> need a value$"):
+        JSBSimPlant(1, ConstantWind(0.0), aircraft_dir=aircraft_sandbox.root)
