@@ -143,6 +143,8 @@ def score(work: Path) -> dict[str, object]:
     killed = counts.get("killed", 0) + counts.get("timeout", 0)
     return {
         "counts": counts,
+        "tested": tested,
+        "killed": killed,
         "score_pct": round(100.0 * killed / tested, 1) if tested else None,
         "survived": status.get("survived", []),
         "no_tests": status.get("no tests", []),
@@ -164,12 +166,11 @@ def sample_mutants(work: Path, env: dict[str, str], n: int, seed: int) -> list[s
 
 
 def sample_interval(res: dict[str, object], n: int, seed: int) -> dict[str, object]:
-    """The sample's score with its 95 % Wilson interval for the whole module's score."""
+    """The sample's score (:func:`score`'s killed / tested) with its 95 % Wilson interval for the
+    whole module's score."""
     from scipy.stats import binomtest  # noqa: PLC0415
 
-    counts: dict[str, int] = res["counts"]  # type: ignore[assignment]
-    killed = counts.get("killed", 0) + counts.get("timeout", 0)
-    tested = killed + counts.get("survived", 0) + counts.get("no tests", 0)
+    killed, tested = int(res["killed"]), int(res["tested"])  # type: ignore[call-overload]
     ci = binomtest(killed, tested).proportion_ci(0.95, method="wilson") if tested else None
     return {"n": n, "seed": seed, "tested": tested, "killed": killed,
             "ci95_pct": [round(100 * ci.low, 1), round(100 * ci.high, 1)] if ci else None}  # fmt: skip

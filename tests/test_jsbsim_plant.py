@@ -440,14 +440,23 @@ def test_an_unsteady_field_is_sampled_at_the_flights_own_time():
     assert r["wind_east_mps"][0] == pytest.approx(0.1 * (5.0 - p.step_s), abs=1e-9)
 
 
+def _verify_fresh(monkeypatch, child_code=None, timeout=None):
+    from harness.plants.jsbsim import plant as mod
+
+    monkeypatch.setattr(mod, "_VERIFIED", set())
+    if child_code is not None:
+        monkeypatch.setattr(mod, "_CHILD_CODE", child_code)
+    if timeout is not None:
+        monkeypatch.setattr(mod, "LOAD_CHECK_TIMEOUT_S", timeout)
+    return mod
+
+
 def test_verified_aircraft_are_loaded_once_per_file_set(monkeypatch):
     """verify_aircraft loads an aircraft in a child process once; a second plant of the same
     files spawns none, a changed file set loads again; a missing model file is named."""
     import subprocess
 
-    from harness.plants.jsbsim import plant as mod
-
-    monkeypatch.setattr(mod, "_VERIFIED", set())
+    mod = _verify_fresh(monkeypatch)
     calls = []
     real = subprocess.run
     monkeypatch.setattr(mod.subprocess, "run", lambda *a, **k: calls.append(a) or real(*a, **k))
@@ -480,9 +489,7 @@ def test_wing_span_agreement_allows_round_off_only(aircraft_sandbox):
     JSBSimPlant(1, ConstantWind(0.0), dataclasses.replace(veh, wing_span_m=veh.wing_span_m * (1 + 1e-8)))
     with pytest.raises(VehicleMismatchError, match="wing span"):
         JSBSimPlant(1, ConstantWind(0.0), dataclasses.replace(veh, wing_span_m=veh.wing_span_m * (1 + 1e-4)))
-    text = (aircraft_sandbox.root / "Systems" / "metrics.xml").read_text()
-    start, end = text.index("<wingspan"), text.index("</wingspan>") + len("</wingspan>")
-    aircraft_sandbox.edit("Systems/metrics.xml", text[start:end], "")
+    aircraft_sandbox.edit("Systems/metrics.xml", '<wingspan unit="M"> 3.11 </wingspan>', "")
     with pytest.raises(VehicleMismatchError, match="need a value"):
         JSBSimPlant(1, ConstantWind(0.0), aircraft_dir=aircraft_sandbox.root)
 
@@ -573,9 +580,9 @@ def test_wing_area_and_span_in_feet_and_to_round_off(aircraft_sandbox):
         "Systems/metrics.xml", '<wingarea unit="M2"> 0.55 </wingarea>',
         f'<wingarea unit="FT2"> {0.55 / FT**2!r} </wingarea>',
     )  # fmt: skip
-    text = (aircraft_sandbox.root / "Systems" / "metrics.xml").read_text()
-    start, end = text.index("<wingspan"), text.index("</wingspan>") + len("</wingspan>")
-    aircraft_sandbox.edit("Systems/metrics.xml", text[start:end], f'<wingspan unit="FT"> {veh.wing_span_m / FT!r} </wingspan>')
+    aircraft_sandbox.edit(
+        "Systems/metrics.xml", '<wingspan unit="M"> 3.11 </wingspan>', f'<wingspan unit="FT"> {veh.wing_span_m / FT!r} </wingspan>'
+    )
     JSBSimPlant(1, ConstantWind(0.0), veh, aircraft_dir=aircraft_sandbox.root)
 
 
@@ -634,17 +641,6 @@ def test_propeller_energies_are_the_trapezoid_from_t0():
         assert e[0] == pytest.approx(want, rel=1e-9), k
 
 
-def _verify_fresh(monkeypatch, child_code=None, timeout=None):
-    from harness.plants.jsbsim import plant as mod
-
-    monkeypatch.setattr(mod, "_VERIFIED", set())
-    if child_code is not None:
-        monkeypatch.setattr(mod, "_CHILD_CODE", child_code)
-    if timeout is not None:
-        monkeypatch.setattr(mod, "LOAD_CHECK_TIMEOUT_S", timeout)
-    return mod
-
-
 def test_verify_names_a_child_over_its_timeout(monkeypatch):
     from harness.errors import TransientError
 
@@ -683,8 +679,6 @@ def test_read_only_property_and_exact_messages(aircraft_sandbox):
         p.reset(ic())
     with pytest.raises(ValueError, match=r"valid variants: ideal, propeller$"):
         JSBSimPlant(1, ConstantWind(0.0), variant="glider")
-    text = (aircraft_sandbox.root / "Systems" / "metrics.xml").read_text()
-    start, end = text.index("<wingarea"), text.index("</wingarea>") + len("</wingarea>")
-    aircraft_sandbox.edit("Systems/metrics.xml", text[start:end], "")
+    aircraft_sandbox.edit("Systems/metrics.xml", '<wingarea unit="M2"> 0.55 </wingarea>', "")
     with pytest.raises(VehicleMismatchError, match=r"^metrics\.xml: <wingarea> and <wingspan> need a value$"):
         JSBSimPlant(1, ConstantWind(0.0), aircraft_dir=aircraft_sandbox.root)
