@@ -49,8 +49,8 @@ def wide_vectors() -> str | None:
     256-bit vectors (the ``prefer-256-bit`` tuning feature, against the clock drop of heavy 512-bit
     code). This kernel is bound by arithmetic throughput: with 512-bit vectors a step integrates 8
     flights per instruction instead of 4, in bitwise the same results (a lane computes exactly what
-    the scalar loop computes, see the module docstring), 0.82 of the kernel's time on the
-    reference Xeon (``benchmarks/bench_pointmass.py --vector-width``). Numba fixes the features of
+    the scalar loop computes, see the module docstring), 0.80 of the kernel's time on the
+    reference Xeon, idle (``benchmarks/bench_pointmass.py --vector-width``). Numba fixes the features of
     its code generator (its config's ``CPU_FEATURES``, from ``NUMBA_CPU_FEATURES``, else the
     host's) when the process first compiles or loads a function, which this module's functions do
     lazily: so at import this sets numba's ``CPU_FEATURES`` to the host's features and
