@@ -17,7 +17,8 @@ to trust on a busy machine, unlike the times):
     the numpy-array path against the pandas-groups path (bitwise equal, checked).
 
 The end to end run (``--end-to-end``): ``harness run experiments/paper-benefit-vs-frequency.yaml
---workers 1`` with every output and the report, in a child process pinned to one core, its CPU
+--workers 1`` with every output and the report, through the console script's entry
+(:func:`harness.cli.console`), in a child process pinned to one core, its CPU
 time (user + sys) split into stages (imports; batches; flights, of which the compiled kernel with
 numba's cache load; Parquet writes; summary; run figures; report; the rest: planning, manifest,
 merge), as a ratio to the bare flights of the same study flown here (one compiled batch, no run
@@ -35,7 +36,10 @@ flights on the idle Xeon, is a ratio of about 1.5. Its levers, each as a same-ru
     side (what it did before), 3744 flights;
   * report: :func:`harness.report.build.build_report` on the end-to-end run's directory with the
     run's summary (what ``harness run`` passes) against summarizing the flights again; the
-    model/variant pairs of the flights from numpy arrays against iterating the Arrow columns.
+    model/variant pairs of the flights from numpy arrays against iterating the Arrow columns;
+  * garbage collector: the whole run through the console script (the collector's thresholds
+    raised, the heap frozen before the interpreter exits) against :func:`harness.cli.main` with
+    Python's defaults, three child runs of each in turn, wall time to the child's exit.
 
 The kernel alone (the CPU time inside :func:`advance_wind_field` while the bare flights fly, no
 loop, law or wind sample) is printed in ns per flight-step, in both modes.
@@ -224,7 +228,8 @@ wrap(m["harness.study.rundir"], "write_parquet", "parquet")
 wrap(m["harness.report.summary"], "summarize", "summary")
 wrap(m["harness.report.figures"], "plot_benefit", "run figures")
 wrap(m["harness.report.build"], "build_report", "report")
-code = cli.main(sys.argv[1:])
+entry = cli.console if os.environ.get("HARNESS_BENCH_ENTRY", "console") == "console" else cli.main
+code = entry(sys.argv[1:])
 stages["total"] = time.process_time() - t0
 stages["imports"] = t_imports
 with open(os.environ["HARNESS_BENCH_STAGES"], "w") as f:
@@ -235,8 +240,6 @@ sys.exit(code)
 
 def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
     """The end-to-end run against the bare flights (see the module docstring)."""
-    import resource
-
     points = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS]
     a = np.array([p[0] for p in points])
     w = np.array([p[1] for p in points])
@@ -251,24 +254,17 @@ def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
     steps = len(a) * len(STRATEGIES) * len(HEADINGS) * UPDATES * STEPS
     with tempfile.TemporaryDirectory() as d:
         stages_file = os.path.join(d, "stages.json")
-        # the child imports the harness this process imports (not one found from its working directory)
-        tree = str(Path(harness.__file__).resolve().parents[1])
-        path = os.pathsep.join([tree, *filter(None, [os.environ.get("PYTHONPATH")])])
-        env = {**os.environ, "HARNESS_BENCH_STAGES": stages_file, "PYTHONPATH": path}
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t0 = time.perf_counter()
-        subprocess.run(
-            [sys.executable, "-c", _STAGED_RUN, "run", str(EXPERIMENT), "--out", os.path.join(d, "run"),
-             "--workers", "1", "--no-progress"],
-            env=env, cwd=d, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-            preexec_fn=(lambda: os.sched_setaffinity(0, {core})) if core is not None else None,
-        )  # fmt: skip
-        wall = time.perf_counter() - t0
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu_s, wall = _staged_child(d, "run", core, stages_file)
         with open(stages_file) as f:
             st = json.load(f)
         report_levers = _report_lever_ratios(Path(d) / "run")
-    cpu_s = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        # the console script's collector (thresholds, the heap frozen at exit) against main() alone,
+        # whole runs in turn, wall time from the child's start to its exit
+        walls: dict[str, list[float]] = {"console": [], "main": []}
+        for k in range(3):
+            for entry in walls:
+                walls[entry].append(_staged_child(d, f"{entry}{k}", core, os.path.join(d, "s.json"), entry)[1])
+        gc_ratio = min(walls["console"]) / min(walls["main"])
     print(f"end to end, harness run --workers 1 on core {core}: CPU {cpu_s:.2f} s (user + sys), wall {wall:.2f} s")
     print(f"bare flights of the same study here (one compiled batch): CPU {t_flights:.2f} s, of which the kernel "
           f"{t_kernel:.2f} s ({1e9 * t_kernel / steps:.1f} ns per flight-step)")  # fmt: skip
@@ -289,6 +285,31 @@ def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
     _lever_ratios(vehicle, rho, v_star)
     for line in report_levers:
         print(line)
+    print(f"  whole run, the console script's garbage collector / main() with Python's defaults: {gc_ratio:.2f} "
+          f"(wall, min of 3: {min(walls['console']):.2f} s / {min(walls['main']):.2f} s)")
+
+
+def _staged_child(d: str, name: str, core: int | None, stages_file: str, entry: str = "console") -> tuple[float, float]:
+    """``harness run`` of the study in a child process on ``core`` (the staged run above, through
+    ``entry``: the console script or ``main``), its output in ``d/name``; its CPU (user + sys) and
+    wall seconds."""
+    import resource
+
+    # the child imports the harness this process imports (not one found from its working directory)
+    tree = str(Path(harness.__file__).resolve().parents[1])
+    path = os.pathsep.join([tree, *filter(None, [os.environ.get("PYTHONPATH")])])
+    env = {**os.environ, "HARNESS_BENCH_STAGES": stages_file, "PYTHONPATH": path, "HARNESS_BENCH_ENTRY": entry}
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(
+        [sys.executable, "-c", _STAGED_RUN, "run", str(EXPERIMENT), "--out", os.path.join(d, name),
+         "--workers", "1", "--no-progress"],
+        env=env, cwd=d, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        preexec_fn=(lambda: os.sched_setaffinity(0, {core})) if core is not None else None,
+    )  # fmt: skip
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), wall
 
 
 def _ab(new, old, reps=5):

@@ -13,6 +13,7 @@ traceback; 130 when interrupted (Ctrl-C). Any other exception is a bug and keeps
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import sys
 from collections.abc import Sequence
@@ -33,6 +34,8 @@ EXIT_OK = 0
 EXIT_INPUT = 2
 EXIT_CHECK_FAILED = 1  # harness aircraft check: an item failed
 EXIT_INTERRUPTED = 130
+#: The cyclic garbage collector's thresholds in the ``harness`` process (Python's: 700, 10, 10).
+GC_THRESHOLDS = (10_000, 10, 10)
 
 RunDirError = rundir.RunDirError
 
@@ -406,7 +409,8 @@ def cmd_aircraft_check(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``harness`` console script; returns the exit status."""
+    """The command line (``argv``: its arguments, default ``sys.argv[1:]``); returns the exit
+    status. Tests call it in their own process; the console script is :func:`console`."""
     args_list = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
     args = parser.parse_args(args_list)
@@ -421,5 +425,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERRUPTED
 
 
+def console(argv: Sequence[str] | None = None) -> int:
+    """The ``harness`` console script: :func:`main` in a process of its own; returns the exit status.
+
+    A run's process holds a large heap of long-lived objects (pandas, matplotlib, numba, the
+    flights) that Python's cyclic garbage collector walks again and again, and once more as the
+    interpreter exits: about 0.5 s of a 6 s point-mass study. Here the young generation is
+    collected every 10 000 allocations instead of 700, and the heap is frozen (``gc.freeze``) once
+    the command is done, so the collections at exit skip it. Objects are still freed by their
+    reference counts and ``atexit`` handlers still run; what the collector no longer reaches are
+    reference cycles left at exit, whose finalizers Python does not promise to run anyway, and
+    every output of a command is written and closed before it returns."""
+    gc.set_threshold(*GC_THRESHOLDS)
+    code = main(argv)
+    gc.freeze()
+    return code
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(console())

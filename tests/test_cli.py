@@ -295,3 +295,29 @@ def test_run_report_reuses_the_runs_summary(tmp_path, fake_runner, monkeypatch):
     assert calls == [1]
     assert (out / "report" / "benefit_table.csv").read_text() == table
     assert (out / "report.md").read_text() == text
+
+
+def test_console_script_tunes_the_collector_and_main_leaves_it_alone():
+    """The ``harness`` script is :func:`cli.console`: the collector's thresholds raised and the
+    heap frozen once the command is done (its exit skips the final collections); :func:`cli.main`,
+    which tests call in their own process, leaves the collector as it found it."""
+    tomllib = pytest.importorskip("tomllib")
+    scripts = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
+    assert scripts["harness"] == "harness.cli:console"
+    child = (
+        "import gc, json, sys\n"
+        "import harness.cli as c\n"
+        "default = gc.get_threshold()\n"
+        "m = c.main(['validate', sys.argv[1]])\n"
+        "after_main = [gc.get_threshold() == default, gc.get_freeze_count()]\n"
+        "k = c.console(['validate', sys.argv[1]])\n"
+        "print(json.dumps([m, after_main, k, list(gc.get_threshold()), gc.get_freeze_count()]))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", child, str(QUICKSTART)], capture_output=True, text=True,
+                          cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}, timeout=120)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    m, (main_kept_thresholds, main_frozen), k, thresholds, frozen = json.loads(proc.stdout.splitlines()[-1])
+    assert m == k == cli.EXIT_OK
+    assert main_kept_thresholds and main_frozen == 0
+    assert tuple(thresholds) == cli.GC_THRESHOLDS != (700, 10, 10)
+    assert frozen > 10_000  # the heap of the imports at least
