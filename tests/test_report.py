@@ -571,8 +571,9 @@ def test_trait_budget_adds_up_to_the_traits_benefit_change(run_dir):
 def test_run_figure_titles_clear_the_wavelength_axis_and_ticks_sit_at_swept_values(tmp_path, monkeypatch):
     """The run's benefit figures place panel titles at a fixed offset (not matplotlib's automatic
     placement, which measured every tick label at each draw): each title stays above its panel,
-    and above the wavelength axis and its label on the first row of a wavenumber figure. A linear
-    axis with few swept values has its ticks at those values."""
+    and above the wavelength axis and its label on the first row of a wavenumber figure. Every
+    panel has its zero line; a linear axis with few swept values has its ticks at those values,
+    a wavenumber axis is logarithmic, in every panel."""
     from harness.report import figures as rf
 
     drawn = {}
@@ -601,6 +602,10 @@ def test_run_figure_titles_clear_the_wavelength_axis_and_ticks_sit_at_swept_valu
             for sec in ax.child_axes:  # the wavelength axis: ticks, tick labels and its label
                 assert sec.get_xlabel().startswith("wavelength")
                 assert title.y0 >= sec.xaxis.get_tightbbox(renderer).y1 - 0.5, (name, ax.get_title())
+            zero = [ln for ln in ax.get_lines() if list(ln.get_xdata()) == [0, 1] and list(ln.get_ydata()) == [0, 0]]
+            assert len(zero) == 1, (name, ax.get_title())  # the zero line across the panel
         if name == rf.figure_name("wind.amplitude"):
-            assert [float(t) for t in panels[0].get_xticks()] == amps
+            assert all([float(t) for t in ax.get_xticks()] == amps for ax in panels)
+        else:
+            assert all(ax.get_xscale() == "log" for ax in panels)
     assert sum(len(ax.child_axes) for ax in drawn[rf.figure_name(paths[0])].axes) == 2  # first row of 2 columns

@@ -285,7 +285,6 @@ def _plot_path(summary: pd.DataFrame, sweep_paths: list[str], path: str, target:
             order = np.argsort(x, kind="stable")
             ax.plot(x[order], av["available_benefit_pct"].to_numpy(float)[order], color="black",
                     linewidth=2.2, marker="*", markersize=6)  # fmt: skip
-        ax.axhline(0.0, color="0.3", linewidth=0.8)
         ax.grid(True, which="both", alpha=0.3)
         title = ", ".join(f"{p} = {_fmt(v)}" for p, v in combo.items())
         if failed:
@@ -294,17 +293,22 @@ def _plot_path(summary: pd.DataFrame, sweep_paths: list[str], path: str, target:
         # and its twins at each draw (a third of these figures' cost)
         sec_axis = secondary and positive and k < ncols
         ax.set_title(title, fontsize=9, y=1.0, pad=_title_pad_pt(SECONDARY_TICK_PT if sec_axis else None))
-        if log_x:
-            ax.set_xscale("log")
-            ax.xaxis.set_minor_formatter(NullFormatter())
-        if numeric and not categories and len(values) <= 8:  # ticks at the swept values
-            ax.set_xticks(sorted(values), [_fmt(v) for v in sorted(values)])
-        if categories:
-            ax.set_xticks(range(len(values)), [_fmt(v) for v in values])
         if sec_axis:
             sec = ax.secondary_xaxis("top", functions=(_wavelength, _wavelength))
             sec.set_xlabel("wavelength 2π/ω [m]", fontsize=SECONDARY_LABEL_PT)
             sec.tick_params(labelsize=SECONDARY_TICK_PT)
+    # Once for the grid, not per panel: the panels share x and y (one locator, one formatter, one
+    # view), and each panel's call would autoscale all of them again.
+    first = axes[0][0]
+    for ax in axes.flat[:n]:  # the data limits are final: the zero line rescales nothing but itself
+        ax.axhline(0.0, color="0.3", linewidth=0.8)
+    if log_x:
+        first.set_xscale("log")
+        first.xaxis.set_minor_formatter(NullFormatter())
+    if numeric and not categories and len(values) <= 8:  # ticks at the swept values
+        first.set_xticks(sorted(values), [_fmt(v) for v in sorted(values)])
+    if categories:
+        first.set_xticks(range(len(values)), [_fmt(v) for v in values])
     _hide_unused(axes, n)
     for ax in axes[-1]:
         ax.set_xlabel(axis_label(path))
