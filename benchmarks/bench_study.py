@@ -7,7 +7,9 @@ dt = 10 s, 50 steps per update) at one sweep point (amplitude 0.25, wavenumber 2
 (:func:`harness.study.runner.run_flights`) as ``harness run`` flies them. For JSBSim the same
 run times a bare loop (a trimmed executor of the same aircraft, nothing but ``fdm.run()``)
 before and after the slice (min of the two), so the harness's share of a step is a ratio
-measured under the same load: harness steps/CPU-s over bare steps/CPU-s. Startup (load, trim,
+measured under the same load: harness steps/CPU-s over bare steps/CPU-s; and, the figure to
+trust, the same ratio measured in turn: rounds of 4 flights through the runner in this process,
+each followed by a bare loop of as many steps, one ratio per round. Startup (load, trim,
 start in wind) is timed on its own as a fraction of a flight's CPU cost. The point-mass model
 flies the whole study (seconds; ``--pointmass-slice`` for the slice). The full study is
 26 x 3 x 288 = 22 464 flights per model variant; its wall time is extrapolated from the
@@ -99,6 +101,23 @@ def bare_loop(variant: str, dt_s: float, steps: int) -> float:
     return per
 
 
+def step_ratio(exp, variant: str, dt_s: float, start_s: float, rounds: int = 10, per_round: int = 4) -> list[float]:
+    """Bare steps/CPU-s over harness steps/CPU-s, measured in turn: each round flies
+    ``per_round`` flights of the slice (spread over its strategies and headings) through the
+    runner in this process, then times a bare loop of as many steps; one ratio per round (drift of
+    the machine's speed falls on both halves of a round alike)."""
+    flights = expand_flights(exp)
+    frames = round(exp.final_time_s / dt_s)
+    picks = [flights.iloc[[(k * len(flights)) // per_round + r for k in range(per_round)]] for r in range(rounds)]
+    ratios = []
+    for sub in picks:
+        c0 = time.process_time()
+        run_flights(exp, sub.reset_index(drop=True), workers=1)
+        harness_step = ((time.process_time() - c0) / per_round - start_s) / frames
+        ratios.append(bare_loop(variant, dt_s, per_round * frames) / harness_step)
+    return ratios
+
+
 def startup_cost(variant: str, dt_s: float, n: int = 8) -> float:
     """CPU seconds of one JSBSimPlant start (load, still-air trim, start in wind), min of n
     (the trim cache is cleared first, so every start trims)."""
@@ -166,6 +185,9 @@ def main() -> None:
                       f"CPU-us/step without its start: {b / harness_step:.3f} of the bare step rate")  # fmt: skip
                 print(f"  startup (load, trim, start in wind): {start * 1e3:.1f} CPU-ms = "
                       f"{start / cpu_flight:.1%} of a flight")  # fmt: skip
+                r = sorted(step_ratio(exp, variant, dt, start))
+                print(f"  harness / bare step rate, in turn ({len(r)} rounds of 4 flights and a bare loop of as many "
+                      f"steps): median {r[len(r) // 2]:.3f}, range {r[0]:.3f}-{r[-1]:.3f}")  # fmt: skip
             else:
                 steps = exp.evaluation.updates * exp.evaluation.steps_per_update
                 measured["pointmass"] = cpu_flight / steps
