@@ -300,7 +300,7 @@ def _plot_path(summary: pd.DataFrame, sweep_paths: list[str], path: str, target:
     # Once for the grid, not per panel: the panels share x and y (one locator, one formatter, one
     # view), and each panel's call would autoscale all of them again.
     first = axes[0][0]
-    for ax in axes.flat[:n]:  # the data limits are final: the zero line rescales nothing but itself
+    for ax in axes.flat[:n]:  # after the data: only the first autoscales (a 0 inside the limits asks for none)
         ax.axhline(0.0, color="0.3", linewidth=0.8)
     if log_x:
         first.set_xscale("log")
