@@ -91,6 +91,30 @@ AMPLITUDES = (0.1, 0.25, 0.5)
 WAVENUMBERS = np.geomspace(3.0e-4, 6.3e-2, 26)
 HEADINGS = np.arange(0.0, 360.0, 5.0)
 UPDATES, STEPS, DT = 50, 50, 10.0
+POINTS = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS]  # the study's sweep points (amplitude, wavenumber)
+
+
+def columns(points):
+    """The amplitudes and the wavenumbers of a list of sweep points, as two arrays."""
+    return np.array([p[0] for p in points]), np.array([p[1] for p in points])
+
+
+def study_flights(points, p):
+    """The flight table of the study's flights at ``points`` flown by :func:`fly` (mean powers
+    ``p``, every measure the paper's), as the runner writes it."""
+    import pandas as pd
+
+    n_per = len(STRATEGIES) * len(HEADINGS)
+    a, w = columns(points)
+    return pd.DataFrame({
+        "flight_id": np.arange(len(p)), "model": "pointmass", "variant": "paper",
+        "sweep_point": np.repeat(np.arange(len(points)), n_per),
+        "wind.wavenumber_rad_per_m": np.repeat(w, n_per), "wind.amplitude": np.repeat(a, n_per),
+        "strategy": np.tile(np.repeat(np.array(STRATEGIES), len(HEADINGS)), len(points)),
+        "initial_heading_deg": np.tile(HEADINGS, len(p) // len(HEADINGS)),
+        "mean_power_w": p, "energy_corrected_mean_power_w": p, "shaft_mean_power_w": p,
+        "status": np.where(np.isfinite(p), "ok", "failed"), "reason": "",
+    })  # fmt: skip
 
 
 def fly(amp, om, backend, vehicle, rho, v_star, budget=False, frame=False):
@@ -148,8 +172,7 @@ def levers(points, vehicle, rho, v_star, budget_points: int) -> None:
     from harness.report import summary as sm
 
     sel = points[:: max(1, len(points) // budget_points)][:budget_points]
-    a = np.array([p[0] for p in sel])
-    w = np.array([p[1] for p in sel])
+    a, w = columns(sel)
     fly(a, w, "compiled", vehicle, rho, v_star, budget=True)  # compile / cache load
     plain, t_plain = timed(fly, a, w, "compiled", vehicle, rho, v_star, frame=True)
     comp, t_comp = timed(fly, a, w, "compiled", vehicle, rho, v_star, budget=True, frame=True)
@@ -163,16 +186,7 @@ def levers(points, vehicle, rho, v_star, budget_points: int) -> None:
     print(f"  numpy path with budget / compiled: {t_np / t_comp:.1f}x  (terms agree to {err:.1e} of the thrust energy)")
 
     # the summary of the whole study's flight table (powers from one compiled batch)
-    n_per = len(STRATEGIES) * len(HEADINGS)
-    p = fly(np.array([q[0] for q in points]), np.array([q[1] for q in points]), "compiled", vehicle, rho, v_star)
-    flights = pd.DataFrame({
-        "flight_id": np.arange(len(p)), "model": "pointmass", "variant": "paper",
-        "sweep_point": np.repeat(np.arange(len(points)), n_per),
-        "strategy": np.tile(np.repeat(np.array(STRATEGIES), len(HEADINGS)), len(points)),
-        "initial_heading_deg": np.tile(HEADINGS, len(p) // len(HEADINGS)),
-        "mean_power_w": p, "energy_corrected_mean_power_w": p, "shaft_mean_power_w": p,
-        "status": np.where(np.isfinite(p), "ok", "failed"),
-    })  # fmt: skip
+    flights = study_flights(points, fly(*columns(points), "compiled", vehicle, rho, v_star))
     measures = [(m, b) for m, b in sm.MEASURES if m in flights]
     fast, t_fast = timed(sm._rows_by_arrays, flights, [], measures)
     slow, t_slow = timed(sm._rows_by_groupby, flights, [], measures)
@@ -221,7 +235,6 @@ def wrap(mod, attr, label):
     setattr(mod, attr, timed)
 m = sys.modules
 wrap(m["harness.study.plan"].FlightBatch, "from_task", "batches")
-m["harness.study.plan"].FlightBatch.from_task = classmethod(m["harness.study.plan"].FlightBatch.from_task.__func__)     if hasattr(m["harness.study.plan"].FlightBatch.from_task, "__func__") else m["harness.study.plan"].FlightBatch.from_task
 wrap(m["harness.study.runner"], "fly_guided", "flights")
 wrap(m["harness.plants.pointmass.kernel"], "advance_wind_field", "kernel")
 wrap(m["harness.study.rundir"], "write_parquet", "parquet")
@@ -240,9 +253,7 @@ sys.exit(code)
 
 def end_to_end(cpu: int | None, vehicle, rho, v_star) -> None:
     """The end-to-end run against the bare flights (see the module docstring)."""
-    points = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS]
-    a = np.array([p[0] for p in points])
-    w = np.array([p[1] for p in points])
+    a, w = columns(POINTS)
     allowed = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
     core = cpu if cpu is not None else (allowed[-1] if allowed else None)
     if core is not None:  # the baseline and the levers on the run's core too
@@ -351,38 +362,21 @@ def _lever_ratios(vehicle, rho, v_star) -> None:
     from harness.report.summary import summarize
     from harness.study.rundir import write_parquet
 
-    ab = _ab
-
     # one task's guidance log: 13 sweep points x 288 flights x 50 updates
-    sel = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS][:13]
-    res = fly(np.array([p[0] for p in sel]), np.array([p[1] for p in sel]), "compiled", vehicle, rho, v_star,
-              frame=True)  # fmt: skip
+    res = fly(*columns(POINTS[:13]), "compiled", vehicle, rho, v_star, frame=True)
     upd = res.updates
     with tempfile.TemporaryDirectory() as d:
         target = Path(d) / "u.parquet"
         old_target = Path(d) / "u-defaults.parquet"
-        ratio = ab(lambda: write_parquet(target, upd), lambda: upd.to_parquet(old_target, index=False))
+        ratio = _ab(lambda: write_parquet(target, upd), lambda: upd.to_parquet(old_target, index=False))
         size = target.stat().st_size / old_target.stat().st_size
         same = pd.read_parquet(target).equals(pd.read_parquet(old_target))
         print(f"  Parquet, guidance log of {len(upd)} rows: {ratio:.2f} of the time, {size:.3f} of the size "
               f"(read back equal: {same})")  # fmt: skip
 
-        # the run figures of the study's summary (powers from the compiled batch above, all points)
-        pts = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS]
-        p = fly(np.array([q[0] for q in pts]), np.array([q[1] for q in pts]), "compiled", vehicle, rho, v_star)
-        n_per = len(STRATEGIES) * len(HEADINGS)
-        flights = pd.DataFrame({
-            "flight_id": np.arange(len(p)), "model": "pointmass", "variant": "paper",
-            "sweep_point": np.repeat(np.arange(len(pts)), n_per),
-            "wind.wavenumber_rad_per_m": np.repeat([q[1] for q in pts], n_per),
-            "wind.amplitude": np.repeat([q[0] for q in pts], n_per),
-            "strategy": np.tile(np.repeat(np.array(STRATEGIES), len(HEADINGS)), len(pts)),
-            "initial_heading_deg": np.tile(HEADINGS, len(p) // len(HEADINGS)),
-            "mean_power_w": p, "energy_corrected_mean_power_w": p, "shaft_mean_power_w": p,
-            "status": np.where(np.isfinite(p), "ok", "failed"), "reason": "",
-        })  # fmt: skip
+        # the run figures of the study's summary (powers from one compiled batch, all points)
         paths = ["wind.wavenumber_rad_per_m", "wind.amplitude"]
-        summary = summarize(flights, paths)
+        summary = summarize(study_flights(POINTS, fly(*columns(POINTS), "compiled", vehicle, rho, v_star)), paths)
         rf.plot_benefit(summary, paths, d)  # fonts and caches warm
         set_title = Axes.set_title
 
@@ -396,14 +390,14 @@ def _lever_ratios(vehicle, rho, v_star) -> None:
             finally:
                 Axes.set_title = set_title  # type: ignore[method-assign]
 
-        ratio = ab(lambda: rf.plot_benefit(summary, paths, d), plot_automatic)
+        ratio = _ab(lambda: rf.plot_benefit(summary, paths, d), plot_automatic)
         print(f"  run figures, fixed title offsets / automatic placement: {ratio:.2f}")
 
     n = 3744  # one task's flights, each with its sweep point's wavenumber
     rng = np.random.default_rng(0)
     wind = SinusoidalWind(9.5, 90.0, 0.25, 0.25, np.repeat(WAVENUMBERS[:13], 288))
     x, y, h = rng.uniform(-5e3, 5e3, n), rng.uniform(-5e3, 5e3, n), np.zeros(n)
-    ratio = ab(lambda: [wind.sample(x, y, h, 0.0) for _ in range(50)],
+    ratio = _ab(lambda: [wind.sample(x, y, h, 0.0) for _ in range(50)],
                lambda: [WindField.sample(wind, x, y, h, 0.0) for _ in range(50)])  # fmt: skip
     print(f"  wind sample at {n} aircraft, once for velocity and Jacobian / separately: {ratio:.2f}")
 
@@ -417,7 +411,7 @@ def _lever_ratios(vehicle, rho, v_star) -> None:
     def state_by_rhs():  # what state() did before: the whole right-hand side for the bank angle
         return replace(plant.state(), bank_rad=plant._controls_and_rates(plant._y, plant._t)[3])
 
-    ratio = ab(lambda: [plant.state() for _ in range(50)], lambda: [state_by_rhs() for _ in range(50)])
+    ratio = _ab(lambda: [plant.state() for _ in range(50)], lambda: [state_by_rhs() for _ in range(50)])
     print(f"  state() of {n} flights, the kernel's bank angle / the whole numpy right-hand side: {ratio:.2f}")
 
 
@@ -428,8 +422,7 @@ sys.path.insert(0, sys.argv[1])
 import bench_pointmass as b
 from numba.core.registry import cpu_target
 vehicle = b.load_vehicle(); rho = b.isa_density(0.0); v_star = vehicle.endurance_speed_mps(rho)
-pts = [(a, w) for a in b.AMPLITUDES for w in b.WAVENUMBERS]
-a, w = np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
+a, w = b.columns(b.POINTS)
 b.fly(0.25, 1e-3, "compiled", vehicle, rho, v_star)  # compile or load the cache
 res, t = b.kernel_timed(b.fly, a, w, "compiled", vehicle, rho, v_star, frame=True)
 digest = hashlib.sha256(res.to_frame().to_csv().encode() + res.updates.to_csv().encode()).hexdigest()
@@ -488,7 +481,7 @@ def main() -> None:
         end_to_end(args.cpu, vehicle, rho, v_star)
         print(load_note(final=True))
         return
-    points = [(a, w) for a in AMPLITUDES for w in WAVENUMBERS]
+    points = POINTS
     flight_steps = len(points) * len(STRATEGIES) * len(HEADINGS) * UPDATES * STEPS
 
     cold = cold_compile_s()
@@ -496,8 +489,7 @@ def main() -> None:
     fly(0.25, 1e-3, "compiled", vehicle, rho, v_star)  # first call: compile or load the cache
     warm = time.perf_counter() - t0
     t0 = time.perf_counter()
-    a = np.array([p[0] for p in points])
-    w = np.array([p[1] for p in points])
+    a, w = columns(points)
     fast, t_kernel = kernel_timed(fly, a, w, "compiled", vehicle, rho, v_star)
     t_fast = time.perf_counter() - t0
 

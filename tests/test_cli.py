@@ -23,15 +23,20 @@ ROOT = Path(__file__).resolve().parents[1]
 QUICKSTART = ROOT / "experiments" / "quickstart.yaml"
 
 
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+def run_python(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    """``python ARGS`` in a fresh process that imports the harness of this tree."""
     return subprocess.run(
-        [sys.executable, "-m", "harness.cli", *args],
+        [sys.executable, *args],
         capture_output=True,
         text=True,
         cwd=cwd or ROOT,
         env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"},
         timeout=120,
     )
+
+
+def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return run_python("-m", "harness.cli", *args, cwd=cwd)
 
 
 BAD = {
@@ -313,8 +318,7 @@ def test_console_script_tunes_the_collector_and_main_leaves_it_alone():
         "k = c.console(['validate', sys.argv[1]])\n"
         "print(json.dumps([m, after_main, k, list(gc.get_threshold()), gc.get_freeze_count()]))\n"
     )
-    proc = subprocess.run([sys.executable, "-c", child, str(QUICKSTART)], capture_output=True, text=True,
-                          cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}, timeout=120)  # fmt: skip
+    proc = run_python("-c", child, str(QUICKSTART))
     assert proc.returncode == 0, proc.stderr
     m, (main_kept_thresholds, main_frozen), k, thresholds, frozen = json.loads(proc.stdout.splitlines()[-1])
     assert m == k == cli.EXIT_OK
