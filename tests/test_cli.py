@@ -6,6 +6,7 @@ from __future__ import annotations
 import importlib
 import io
 import json
+import re
 import subprocess
 import sys
 import types
@@ -294,12 +295,15 @@ def test_run_report_reuses_the_runs_summary(tmp_path, fake_runner, monkeypatch):
     out = tmp_path / "run"
     assert cli.main(["run", str(QUICKSTART), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
     assert calls == []
+    def report_text() -> str:  # the report, without the time it took to build (0.0 s or 0.1 s)
+        return re.sub(r"Report built in [0-9.]+ s\.", "", (out / "report.md").read_text())
+
     table = (out / "report" / "benefit_table.csv").read_text()
-    text = (out / "report.md").read_text()
+    text = report_text()
     build.build_report(out, log=lambda m: None)
     assert calls == [1]
     assert (out / "report" / "benefit_table.csv").read_text() == table
-    assert (out / "report.md").read_text() == text
+    assert report_text() == text
 
 
 def test_console_script_tunes_the_collector_and_main_leaves_it_alone():
